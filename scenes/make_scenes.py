@@ -1,0 +1,188 @@
+#!/usr/bin/env python3
+"""Writes Duality's scenes (glTF 2.0, .gltf + .bin) from code, reproducibly: python3 scenes/make_scenes.py
+
+Standard library only. Every scene is in metres; emission is radiance (W/sr/m^2) as
+shared/scene-semantics.md defines; the camera looks along its node's -Z.
+"""
+import json
+import math
+import os
+import struct
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class Builder:
+    def __init__(self):
+        self.materials = []
+        self.meshes = []   # (name, positions, indices, material)
+        self.nodes = []
+        self.extensions_used = set()
+        self.lights = []
+        self.scene_extras = None
+
+    def material(self, name, base=(0.8, 0.8, 0.8), emission=None, double_sided=False):
+        m = {
+            "name": name,
+            "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0], "metallicFactor": 0.0, "roughnessFactor": 1.0},
+            # specularFactor 0: exactly Lambertian (scene-semantics.md).
+            "extensions": {"KHR_materials_specular": {"specularFactor": 0.0}},
+        }
+        self.extensions_used.add("KHR_materials_specular")
+        if emission is not None:
+            peak = max(emission)
+            m["emissiveFactor"] = [e / peak for e in emission]
+            if peak > 1.0:
+                m["extensions"]["KHR_materials_emissive_strength"] = {"emissiveStrength": peak}
+                self.extensions_used.add("KHR_materials_emissive_strength")
+        if double_sided:
+            m["doubleSided"] = True
+        self.materials.append(m)
+        return len(self.materials) - 1
+
+    def mesh(self, name, quads, material):
+        """quads: list of 4-corner lists, counter-clockwise seen from the side the normal points to."""
+        pos, idx = [], []
+        for q in quads:
+            base = len(pos)
+            pos.extend(q)
+            idx.extend([base, base + 1, base + 2, base, base + 2, base + 3])
+        self.meshes.append((name, pos, idx, material))
+        self.nodes.append({"name": name, "mesh": len(self.meshes) - 1})
+
+    def camera(self, name, position, target, yfov_deg):
+        fwd = norm(sub(target, position))
+        right = norm(cross(fwd, (0.0, 1.0, 0.0)))
+        up = cross(right, fwd)
+        back = tuple(-c for c in fwd)
+        # Column-major node matrix: columns are the camera's +X, +Y, +Z axes and position.
+        matrix = list(right) + [0.0] + list(up) + [0.0] + list(back) + [0.0] + list(position) + [1.0]
+        self.cameras = getattr(self, "cameras", [])
+        self.cameras.append({"name": name, "type": "perspective",
+                             "perspective": {"yfov": math.radians(yfov_deg), "znear": 0.01}})
+        self.nodes.append({"name": name, "camera": len(self.cameras) - 1, "matrix": matrix})
+
+    def point_light(self, name, position, color, intensity):
+        self.extensions_used.add("KHR_lights_punctual")
+        self.lights.append({"name": name, "type": "point", "color": list(color), "intensity": intensity})
+        self.nodes.append({"name": name, "translation": list(position),
+                           "extensions": {"KHR_lights_punctual": {"light": len(self.lights) - 1}}})
+
+    def write(self, name):
+        out_dir = os.path.join(HERE, name)
+        os.makedirs(out_dir, exist_ok=True)
+        blob = bytearray()
+        buffer_views, accessors, meshes = [], [], []
+        for (mname, pos, idx, mat) in self.meshes:
+            p_off = len(blob)
+            for p in pos:
+                blob += struct.pack("<3f", *p)
+            p_len = len(blob) - p_off
+            i_off = len(blob)
+            for i in idx:
+                blob += struct.pack("<I", i)
+            i_len = len(blob) - i_off
+            buffer_views.append({"buffer": 0, "byteOffset": p_off, "byteLength": p_len, "target": 34962})
+            buffer_views.append({"buffer": 0, "byteOffset": i_off, "byteLength": i_len, "target": 34963})
+            lo = [min(p[k] for p in pos) for k in range(3)]
+            hi = [max(p[k] for p in pos) for k in range(3)]
+            accessors.append({"bufferView": len(buffer_views) - 2, "componentType": 5126, "count": len(pos),
+                              "type": "VEC3", "min": lo, "max": hi})
+            accessors.append({"bufferView": len(buffer_views) - 1, "componentType": 5125, "count": len(idx), "type": "SCALAR"})
+            meshes.append({"name": mname, "primitives": [{"attributes": {"POSITION": len(accessors) - 2},
+                                                          "indices": len(accessors) - 1, "material": mat, "mode": 4}]})
+        doc = {
+            "asset": {"version": "2.0", "generator": "duality scenes/make_scenes.py"},
+            "scene": 0,
+            "scenes": [{"name": name, "nodes": list(range(len(self.nodes)))}],
+            "nodes": self.nodes,
+            "meshes": meshes,
+            "materials": self.materials,
+            "accessors": accessors,
+            "bufferViews": buffer_views,
+            "buffers": [{"uri": name + ".bin", "byteLength": len(blob)}],
+        }
+        if getattr(self, "cameras", None):
+            doc["cameras"] = self.cameras
+        if self.lights:
+            doc["extensions"] = {"KHR_lights_punctual": {"lights": self.lights}}
+        if self.scene_extras:
+            doc["scenes"][0]["extras"] = self.scene_extras
+        if self.extensions_used:
+            doc["extensionsUsed"] = sorted(self.extensions_used)
+        with open(os.path.join(out_dir, name + ".bin"), "wb") as f:
+            f.write(blob)
+        with open(os.path.join(out_dir, name + ".gltf"), "w") as f:
+            json.dump(doc, f, indent=1)
+            f.write("\n")
+
+
+def sub(a, b):
+    return tuple(x - y for x, y in zip(a, b))
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def norm(a):
+    l = math.sqrt(sum(x * x for x in a))
+    return tuple(x / l for x in a)
+
+
+def box_quads(corners_bottom, y0, y1):
+    """A closed box from its 4 bottom corners (counter-clockwise seen from above) and heights."""
+    b = [(x, y0, z) for (x, z) in corners_bottom]
+    t = [(x, y1, z) for (x, z) in corners_bottom]
+    quads = [[t[0], t[1], t[2], t[3]], [b[3], b[2], b[1], b[0]]]
+    for i in range(4):
+        j = (i + 1) % 4
+        quads.append([b[i], b[j], t[j], t[i]])
+    return quads
+
+
+def rotated_box(cx, cz, sx, sz, angle_deg, y0, y1):
+    a = math.radians(angle_deg)
+    c, s = math.cos(a), math.sin(a)
+    pts = []
+    for (u, v) in [(-1, -1), (-1, 1), (1, 1), (1, -1)]:
+        x, z = u * sx / 2, v * sz / 2
+        pts.append((cx + c * x + s * z, cz - s * x + c * z))
+    # Counter-clockwise seen from above (+Y) means clockwise in (x, z): keep the order that makes
+    # the top face point up.
+    return box_quads(pts, y0, y1)
+
+
+def cornell_box():
+    """The Cornell box (after the Cornell program's measured data, in metres): white, red and
+    green Lambertian walls, a tall and a short box, and a quad light just under the ceiling."""
+    b = Builder()
+    white = b.material("white", (0.725, 0.71, 0.68))
+    red = b.material("red", (0.63, 0.065, 0.05))
+    green = b.material("green", (0.14, 0.45, 0.091))
+    light = b.material("light", (0.78, 0.78, 0.78), emission=(17.0, 12.0, 4.0))
+    W, H, D = 0.55, 0.55, 0.55  # x in [-W/2, W/2], y in [0, H], z in [-D/2, D/2]; open at +z
+    x0, x1, z0, z1 = -W / 2, W / 2, -D / 2, D / 2
+    b.mesh("floor", [[(x0, 0, z0), (x0, 0, z1), (x1, 0, z1), (x1, 0, z0)]], white)
+    b.mesh("ceiling", [[(x0, H, z0), (x1, H, z0), (x1, H, z1), (x0, H, z1)]], white)
+    b.mesh("back", [[(x0, 0, z0), (x1, 0, z0), (x1, H, z0), (x0, H, z0)]], white)
+    b.mesh("left", [[(x0, 0, z0), (x0, H, z0), (x0, H, z1), (x0, 0, z1)]], red)
+    b.mesh("right", [[(x1, 0, z0), (x1, 0, z1), (x1, H, z1), (x1, H, z0)]], green)
+    # Light: 0.13 × 0.105 m, facing down, 1 mm under the ceiling.
+    ly = H - 0.001
+    lx, lz = 0.065, 0.0525
+    b.mesh("light", [[(-lx, ly, -lz), (lx, ly, -lz), (lx, ly, lz), (-lx, ly, lz)]], light)
+    b.mesh("tall_box", rotated_box(-0.09, -0.08, 0.165, 0.165, 17.0, 0.0, 0.33), white)
+    b.mesh("short_box", rotated_box(0.095, 0.09, 0.165, 0.165, -17.0, 0.0, 0.165), white)
+    b.camera("camera", (0.0, H / 2, 1.05), (0.0, H / 2, 0.0), 39.3)
+    b.write("cornell-box")
+
+
+SCENES = {"cornell-box": cornell_box}
+
+if __name__ == "__main__":
+    names = sys.argv[1:] or list(SCENES)
+    for n in names:
+        SCENES[n]()
+        print("wrote scenes/%s" % n)

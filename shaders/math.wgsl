@@ -1,0 +1,96 @@
+const PI: f32 = 3.14159265358979;
+const INV_PI: f32 = 0.318309886183791;
+const F32_MAX: f32 = 3.40282347e38;
+
+fn max3(v: vec3f) -> f32 {
+    return max(v.x, max(v.y, v.z));
+}
+
+fn average(v: vec3f) -> f32 {
+    return (v.x + v.y + v.z) / 3.0;
+}
+
+fn is_finite3(v: vec3f) -> bool {
+    // NaN fails every comparison; ±Inf fails the bound.
+    return all(abs(v) <= vec3f(F32_MAX));
+}
+
+// pbrt's γ(n) = nε/(1 − nε), ε = 2⁻²⁴.
+fn gamma(n: f32) -> f32 {
+    let e = 5.9604645e-8;
+    return n * e / (1.0 - n * e);
+}
+
+// a·b − c·d with one rounding error (Kahan via FMA).
+fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
+    let cd = c * d;
+    let err = fma(-c, d, cd);
+    return fma(a, b, -cd) + err;
+}
+
+fn next_float_up(v: f32) -> f32 {
+    if v > F32_MAX {
+        return v;
+    }
+    var x = v;
+    if x == 0.0 {
+        x = 0.0; // -0 → +0
+    }
+    var b = bitcast<u32>(x);
+    if x >= 0.0 { b += 1u; } else { b -= 1u; }
+    return bitcast<f32>(b);
+}
+
+fn next_float_down(v: f32) -> f32 {
+    if v < -F32_MAX {
+        return v;
+    }
+    var x = v;
+    if x == 0.0 {
+        x = -0.0;
+    }
+    var b = bitcast<u32>(x);
+    if x > 0.0 { b -= 1u; } else { b += 1u; }
+    return bitcast<f32>(b);
+}
+
+// pbrt-v4 OffsetRayOrigin: move p past its rounding error box along n, to the side of w, then
+// round away so the offset point is outside the box for certain. No epsilon in scene units.
+fn offset_ray_origin(p: vec3f, p_err: vec3f, n: vec3f, w: vec3f) -> vec3f {
+    let d = dot(abs(n), p_err);
+    var offset = d * n;
+    if dot(w, n) < 0.0 {
+        offset = -offset;
+    }
+    var po = p + offset;
+    for (var i = 0; i < 3; i++) {
+        if offset[i] > 0.0 {
+            po[i] = next_float_up(po[i]);
+        } else if offset[i] < 0.0 {
+            po[i] = next_float_down(po[i]);
+        }
+    }
+    return po;
+}
+
+// Orthonormal basis around unit n (Duff et al. 2017).
+fn basis(n: vec3f) -> mat3x3f {
+    let s = select(-1.0, 1.0, n.z >= 0.0);
+    let a = -1.0 / (s + n.z);
+    let b = n.x * n.y * a;
+    let t = vec3f(1.0 + s * n.x * n.x * a, s * b, -s * n.x);
+    let bt = vec3f(b, s + n.y * n.y * a, -n.y);
+    return mat3x3f(t, bt, n);
+}
+
+fn power_heuristic(pf: f32, pg: f32) -> f32 {
+    let f = pf * pf;
+    let g = pg * pg;
+    if f > F32_MAX {
+        return 1.0;
+    }
+    if f + g <= 0.0 {
+        return 0.0;
+    }
+    return f / (f + g);
+}

@@ -1,0 +1,28 @@
+// generate: one camera path per slot of the batch; all of them enter the first ray queue.
+@compute @workgroup_size(WORKGROUP)
+fn generate(@builtin(global_invocation_id) gid: vec3u) {
+    let i = gid.x;
+    if i == 0u {
+        atomicStore(&counters[Q_RAYS], batch.batch_size);
+        atomicStore(&counters[Q_RAYS_NEXT], 0u);
+        atomicStore(&counters[Q_SHADOW_NEXT], 0u);
+        atomicStore(&counters[Q_SHADOW], 0u);
+        dispatch_args[0] = workgroups(batch.batch_size);
+        dispatch_args[1] = 1u;
+        dispatch_args[2] = 1u;
+        dispatch_args[3] = 0u;
+        dispatch_args[4] = 1u;
+        dispatch_args[5] = 1u;
+    }
+    if i >= batch.batch_size {
+        return;
+    }
+    let pixel = batch.batch_start + i;
+    var rng = rng_init(pixel, batch.sample_index, globals.seed);
+    let px = vec2f(f32(pixel % globals.width), f32(pixel / globals.width));
+    let raster = px + rng_next2(&rng);
+    let lens = rng_next2(&rng);
+    let ray = camera_ray(raster, lens);
+    paths[i] = PathState(ray.o, pixel, ray.d, 0u, vec3f(1.0), 0.0, vec3f(0.0), rng);
+    queue_in[i] = i;
+}

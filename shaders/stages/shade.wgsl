@@ -1,0 +1,102 @@
+// shade (path tracing): emission with MIS, next-event estimation (a shadow ray to a light
+// chosen ∝ power), BSDF sampling and Russian roulette; continuing paths enter the next queue.
+
+override HAS_BACKGROUND: bool = false;
+
+@compute @workgroup_size(WORKGROUP)
+fn shade(@builtin(global_invocation_id) gid: vec3u) {
+    let i = gid.x;
+    if i >= atomicLoad(&counters[Q_RAYS]) {
+        return;
+    }
+    let p = queue_in[i];
+    var path = paths[p];
+    let hit = hits[p];
+    var rng = path.rng;
+    if hit.tri == MISS {
+        // Constant background radiance; not sampled by NEE, so no MIS weight is needed.
+        if HAS_BACKGROUND {
+            path.radiance += path.throughput * globals.background;
+        }
+        paths[p] = path;
+        return;
+    }
+    let si = make_interaction(hit);
+    let m = materials[si.material];
+    let wo = -path.dir;
+
+    // s = 0 in BDPT terms: the path found an emitter by itself.
+    if HAS_AREA_LIGHTS && si.light != NO_LIGHT {
+        let le = area_le(lights[si.light], si.ng, wo);
+        if any(le > vec3f(0.0)) {
+            var w = 1.0;
+            if path.pdf_dir > 0.0 {
+                w = power_heuristic(path.pdf_dir, pdf_li_area(si.light, path.origin, si.p, si.ng));
+            }
+            path.radiance += path.throughput * le * w;
+        }
+    }
+    if path.depth >= globals.max_depth {
+        paths[p] = path;
+        return;
+    }
+
+    // Next-event estimation.
+    let u_sel = rng_next(&rng);
+    let u_light = rng_next2(&rng);
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS) && globals.light_count > 0u {
+        let ls = sample_li(si.p, u_sel, u_light);
+        if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
+            let wi = normalize(ls.p - si.p);
+            let f = bsdf_eval(m, wo, wi, si.ng, si.ns);
+            if any(f > vec3f(0.0)) {
+                var w = 1.0;
+                if !ls.is_delta {
+                    w = power_heuristic(ls.pdf, bsdf_pdf(m, wo, wi, si.ng, si.ns));
+                }
+                let contrib = path.throughput * f * ls.li * (w / ls.pdf);
+                if is_finite3(contrib) {
+                    let o = offset_ray_origin(si.p, si.p_err, si.ng, wi);
+                    var target_p = ls.p;
+                    if !ls.is_delta {
+                        target_p = offset_ray_origin(ls.p, ls.p_err, ls.n, o - ls.p);
+                    }
+                    let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
+                    // Unnormalised direction: t in (0, 1 − ε) reaches just short of the light.
+                    shadow_rays[k] = ShadowRay(o, 1.0 - 1e-4, target_p - o, p, contrib, 0u);
+                }
+            }
+        }
+    }
+
+    // BSDF sampling continues the path.
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng));
+    path.rng = rng;
+    if !bs.ok {
+        paths[p] = path;
+        return;
+    }
+    path.throughput *= bs.weight;
+    path.depth += 1u;
+    // Russian roulette (pbrt-v4): survive with probability max component of the throughput.
+    if path.depth >= globals.rr_depth {
+        let q = max(0.0, 1.0 - max3(path.throughput));
+        if rng_next(&rng) < q {
+            path.rng = rng;
+            paths[p] = path;
+            return;
+        }
+        path.throughput /= 1.0 - q;
+        path.rng = rng;
+    }
+    if !(max3(path.throughput) > 0.0) || !is_finite3(path.throughput) {
+        paths[p] = path;
+        return;
+    }
+    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
+    path.dir = bs.wi;
+    path.pdf_dir = bs.pdf;
+    paths[p] = path;
+    let k = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
+    queue_out[k] = p;
+}

@@ -1,0 +1,119 @@
+// Structs shared with Rust (src/gpu/layout.rs, src/bvh/mod.rs); tests/layout.rs checks that
+// naga's layout of each matches the #[repr(C)] twin.
+
+struct BvhNode {
+    lo: vec3f,
+    left_or_first: u32,
+    hi: vec3f,
+    count: u32,
+}
+
+struct Material {
+    base_color: vec3f,
+    kind: u32,
+    emission: vec3f,
+    double_sided: u32,
+}
+
+const LIGHT_AREA: u32 = 0u;
+const LIGHT_POINT: u32 = 1u;
+
+struct Light {
+    // Point: position; area: unused (vertices come from the triangle).
+    position: vec3f,
+    kind: u32,
+    // Point: radiant intensity I; area: radiance Le.
+    emission: vec3f,
+    tri: u32,
+    // Probability of choosing this light (∝ power), the same everywhere it is used.
+    pmf: f32,
+    area: f32,
+    double_sided: u32,
+    pad: u32,
+}
+
+struct AliasEntry {
+    q: f32,
+    alias_index: u32,
+}
+
+// Per-scene constants (uniform).
+struct Globals {
+    cam_pos: vec3f,
+    tan_half_x: f32,
+    cam_right: vec3f,
+    tan_half_y: f32,
+    cam_up: vec3f,
+    lens_radius: f32,
+    cam_forward: vec3f,
+    focus_distance: f32,
+    background: vec3f,
+    light_count: u32,
+    width: u32,
+    height: u32,
+    max_depth: u32,
+    rr_depth: u32,
+    seed: u32,
+    tri_count: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
+// Per-batch parameters (uniform, dynamic offset: many batches in one submission).
+struct BatchParams {
+    batch_start: u32,
+    batch_size: u32,
+    sample_index: u32,
+    pad: u32,
+}
+
+// One camera path of the wavefront (pbrt-v4's PixelSampleState + RayWorkItem).
+struct PathState {
+    origin: vec3f,
+    pixel: u32,
+    dir: vec3f,
+    depth: u32,
+    throughput: vec3f,
+    // Solid-angle pdf of the sampled direction; 0 after a camera ray (emission counted fully).
+    pdf_dir: f32,
+    radiance: vec3f,
+    rng: u32,
+}
+
+struct Hit {
+    t: f32,
+    tri: u32,
+    b1: f32,
+    b2: f32,
+}
+
+struct ShadowRay {
+    origin: vec3f,
+    t_max: f32,
+    dir: vec3f,
+    path: u32,
+    contrib: vec3f,
+    pad: u32,
+}
+
+struct FilmPixel {
+    sum: vec4f,
+    sum_sq: vec4f,
+}
+
+// Queue counters (atomic<u32> in shaders).
+const Q_RAYS: u32 = 0u;        // rays to intersect and shade this bounce
+const Q_RAYS_NEXT: u32 = 1u;   // continuation rays pushed by shade
+const Q_SHADOW_NEXT: u32 = 2u; // shadow rays pushed by shade
+const Q_SHADOW: u32 = 3u;      // shadow rays to trace this bounce
+const Q_COUNT: u32 = 4u;
+
+// Stats (u32 pairs, lo/hi): rays traced, shadow rays traced, non-finite samples dropped.
+const S_RAYS: u32 = 0u;
+const S_SHADOW: u32 = 2u;
+const S_NONFINITE: u32 = 4u;
+const S_COUNT: u32 = 8u;
+
+const MISS: u32 = 0xffffffffu;
+const NO_LIGHT: u32 = 0xffffffffu;
+const WORKGROUP: u32 = 64u;

@@ -1,0 +1,327 @@
+//! The `duality` command line: render, info, bench.
+
+use crate::film::{write_image, ImageFormat};
+use crate::gpu::Gpu;
+use crate::render::{Integrator, RenderSettings, Renderer, StageTimes};
+use crate::scene::{load_gltf, Scene};
+use anyhow::{bail, Result};
+use clap::{Args, Parser, Subcommand};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(name = "duality", version, about = "Physically based wavefront GPU renderer: path tracing on wgpu")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a glTF scene to an EXR (linear float) or PNG (sRGB) file.
+    Render(RenderArgs),
+    /// Print the scene's contents, features record, BVH statistics and the adapter.
+    Info { scene: PathBuf },
+    /// Measure rays/s, paths/s and per-stage GPU time on the adapter in use.
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Clone)]
+pub struct SettingsArgs {
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 512)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 512)]
+    pub height: u32,
+    #[arg(long, value_enum, default_value_t = Integrator::Pt)]
+    pub integrator: Integrator,
+    /// Maximum number of scattering events per path (1 = direct lighting only).
+    #[arg(long, default_value_t = 32)]
+    pub max_depth: u32,
+    /// Russian roulette starts at this depth.
+    #[arg(long, default_value_t = 3)]
+    pub rr_depth: u32,
+    /// Disable Russian roulette (paths run to --max-depth).
+    #[arg(long)]
+    pub no_rr: bool,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u32,
+    /// Camera by name (default: the first camera node of the scene).
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Paths in flight per batch (default: the whole image, as far as the device allows).
+    #[arg(long)]
+    pub batch: Option<u32>,
+}
+
+impl SettingsArgs {
+    pub fn settings(&self) -> Result<RenderSettings> {
+        if self.width == 0 || self.height == 0 || self.width > 16384 || self.height > 16384 {
+            bail!("--width and --height must be between 1 and 16384 (got {}×{})", self.width, self.height);
+        }
+        if self.max_depth > 1024 {
+            bail!("--max-depth {} is over the limit of 1024", self.max_depth);
+        }
+        if self.batch == Some(0) {
+            bail!("--batch must be at least 1");
+        }
+        Ok(RenderSettings {
+            width: self.width,
+            height: self.height,
+            integrator: self.integrator,
+            max_depth: self.max_depth,
+            rr_depth: if self.no_rr { u32::MAX } else { self.rr_depth },
+            seed: self.seed,
+            camera: self.camera.clone(),
+            batch_size: self.batch,
+        })
+    }
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    scene: PathBuf,
+    /// Output image (.exr or .png).
+    #[arg(short, long)]
+    output: PathBuf,
+    #[command(flatten)]
+    settings: SettingsArgs,
+    /// Samples per pixel (default 64).
+    #[arg(long, conflicts_with = "time")]
+    spp: Option<u32>,
+    /// Render until this many seconds are spent, then report the spp reached.
+    #[arg(long)]
+    time: Option<f64>,
+    /// PNG exposure in stops (PNG = clamp(2^exposure × value), sRGB-encoded).
+    #[arg(long, default_value_t = 0.0)]
+    exposure: f32,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    scene: PathBuf,
+    #[command(flatten)]
+    settings: SettingsArgs,
+    /// Samples per pixel to time (after one warm-up sample).
+    #[arg(long, default_value_t = 16)]
+    spp: u32,
+}
+
+pub fn run() -> Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Render(a) => render(a),
+        Command::Info { scene } => info(&scene),
+        Command::Bench(a) => bench(a),
+    }
+}
+
+pub fn load_scene(path: &Path) -> Result<Scene> {
+    let scene = load_gltf(path)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {}: {w}", path.display());
+    }
+    Ok(scene)
+}
+
+/// Progress on stderr: a bar on a terminal, plain lines every few seconds otherwise.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    last_line: Instant,
+    start: Instant,
+    pixels: u64,
+}
+
+impl Progress {
+    fn new(total: u64, unit: &str, pixels: u64) -> Progress {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = indicatif::ProgressBar::new(total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} {{msg}}"))
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        });
+        Progress { bar, last_line: Instant::now(), start: Instant::now(), pixels }
+    }
+    fn update(&mut self, pos: u64, spp: u32) {
+        let rate = self.pixels as f64 * spp as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
+        match &self.bar {
+            Some(b) => {
+                b.set_position(pos);
+                b.set_message(format!("{} samples/s", si(rate)));
+            }
+            None if self.last_line.elapsed() >= Duration::from_secs(2) => {
+                eprintln!("progress: {spp} spp, {:.1} s, {} samples/s", self.start.elapsed().as_secs_f64(), si(rate));
+                self.last_line = Instant::now();
+            }
+            None => {}
+        }
+    }
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+pub fn si(x: f64) -> String {
+    let (v, p) = if x >= 1e9 { (x / 1e9, "G") } else if x >= 1e6 { (x / 1e6, "M") } else if x >= 1e3 { (x / 1e3, "k") } else { (x, "") };
+    format!("{v:.2} {p}")
+}
+
+fn render(a: RenderArgs) -> Result<()> {
+    let format = ImageFormat::from_path(&a.output)?;
+    if let Some(t) = a.time {
+        if !(t > 0.0 && t.is_finite()) {
+            bail!("--time must be a positive number of seconds (got {t})");
+        }
+    }
+    if a.spp == Some(0) {
+        bail!("--spp must be at least 1");
+    }
+    let settings = a.settings.settings()?;
+    let scene = load_scene(&a.scene)?;
+    let gpu = Gpu::new()?;
+    let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
+    let pixels = settings.width as u64 * settings.height as u64;
+    let start = Instant::now();
+    // Chunks sized to about a quarter second, so progress and --time stay responsive.
+    let mut chunk = 1u32;
+    match a.time {
+        Some(budget) => {
+            let mut p = Progress::new(budget.ceil() as u64, "s", pixels);
+            while start.elapsed().as_secs_f64() < budget {
+                let t0 = Instant::now();
+                r.render_samples(chunk);
+                r.wait()?;
+                chunk = next_chunk(chunk, t0.elapsed(), u32::MAX);
+                p.update(start.elapsed().as_secs() as u64, r.samples);
+            }
+            p.finish();
+        }
+        None => {
+            let spp = a.spp.unwrap_or(64);
+            let mut p = Progress::new(spp as u64, "spp", pixels);
+            while r.samples < spp {
+                let t0 = Instant::now();
+                let n = chunk.min(spp - r.samples);
+                r.render_samples(n);
+                r.wait()?;
+                chunk = next_chunk(n, t0.elapsed(), spp);
+                p.update(r.samples as u64, r.samples);
+            }
+            p.finish();
+        }
+    }
+    let secs = start.elapsed().as_secs_f64();
+    let film = r.film()?;
+    let stats = r.stats()?;
+    write_image(&a.output, film.width, film.height, &film.mean(), a.exposure)?;
+    eprintln!(
+        "rendered {} ({}×{}, {} spp, {}) in {:.2} s: {} samples/s, {} rays/s on {}",
+        a.output.display(),
+        film.width,
+        film.height,
+        film.spp,
+        settings.integrator,
+        secs,
+        si(pixels as f64 * film.spp as f64 / secs),
+        si((stats.rays + stats.shadow_rays) as f64 / secs),
+        gpu.info.name
+    );
+    if stats.nonfinite_samples > 0 {
+        eprintln!("warning: {} non-finite samples were dropped", stats.nonfinite_samples);
+    }
+    let _ = format;
+    Ok(())
+}
+
+fn next_chunk(n: u32, took: Duration, cap: u32) -> u32 {
+    let per = took.as_secs_f64() / n.max(1) as f64;
+    let want = if per > 0.0 { (0.25 / per) as u32 } else { n * 2 };
+    want.clamp(1, (n * 2).max(1)).min(cap).max(1)
+}
+
+fn info(path: &Path) -> Result<()> {
+    let scene = load_scene(path)?;
+    let f = scene.features();
+    let tris: Vec<_> = scene.triangles.iter().map(|t| t.p).collect();
+    let bvh = crate::bvh::build(&tris);
+    println!("scene       {}", path.display());
+    println!("triangles   {}", scene.triangles.len());
+    println!("materials   {}", scene.materials.len());
+    println!(
+        "lights      {} ({} emissive triangles, {} point)",
+        scene.emissive_triangle_count() + scene.point_lights.len(),
+        scene.emissive_triangle_count(),
+        scene.point_lights.len()
+    );
+    println!("cameras     {}", scene.cameras.len().max(1));
+    let (lo, hi) = scene.bounds();
+    println!("bounds      {lo:.3} .. {hi:.3}");
+    println!("features    {f}");
+    println!(
+        "bvh         {} nodes, depth {}, SAH cost {:.2}, built in {:.1} ms",
+        bvh.nodes.len(),
+        bvh.depth(),
+        bvh.sah_cost(),
+        bvh.build_seconds * 1e3
+    );
+    match Gpu::new() {
+        Ok(g) => println!("adapter     {}", g.describe()),
+        Err(e) => println!("adapter     none: {e:#}"),
+    }
+    Ok(())
+}
+
+fn bench(a: BenchArgs) -> Result<()> {
+    if a.spp == 0 {
+        bail!("--spp must be at least 1");
+    }
+    let settings = a.settings.settings()?;
+    let scene = load_scene(&a.scene)?;
+    let gpu = Gpu::new()?;
+    let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
+    let pixels = settings.width as f64 * settings.height as f64;
+    r.render_samples(1);
+    r.wait()?;
+    // Throughput without timestamps.
+    let before = r.stats()?;
+    let t0 = Instant::now();
+    r.render_samples(a.spp);
+    r.wait()?;
+    let wall = t0.elapsed().as_secs_f64();
+    let after = r.stats()?;
+    let rays = (after.rays + after.shadow_rays - before.rays - before.shadow_rays) as f64;
+    println!("adapter        {}", gpu.describe());
+    println!("scene          {} ({} triangles)", a.scene.display(), scene.triangles.len());
+    println!(
+        "settings       {}×{}, {} spp, integrator {}, max depth {}, batch {} paths",
+        settings.width, settings.height, a.spp, settings.integrator, settings.max_depth, r.batch_size
+    );
+    println!("wall time      {wall:.3} s");
+    println!("paths/s        {}", si(pixels * a.spp as f64 / wall));
+    println!("rays/s         {} ({} rays incl. {} shadow)", si(rays / wall), rays, after.shadow_rays - before.shadow_rays);
+    // Per-stage GPU time, one sample at a time so the query set never fills.
+    if gpu.timestamps {
+        r.enable_profiling(&gpu)?;
+        let mut times = StageTimes::default();
+        for _ in 0..a.spp {
+            r.render_samples(1);
+            r.wait()?;
+            times.add(&r.stage_times()?);
+        }
+        println!("GPU time per stage (timestamp queries, {} spp):", a.spp);
+        let total = times.total();
+        for (name, t) in &times.0 {
+            println!("  {name:<12} {:>9.3} ms/spp  {:>5.1} %", t * 1e3 / a.spp as f64, 100.0 * t / total.max(1e-12));
+        }
+        println!("  {:<12} {:>9.3} ms/spp", "total", total * 1e3 / a.spp as f64);
+    } else {
+        println!("GPU time per stage: unavailable (adapter has no timestamp queries)");
+    }
+    Ok(())
+}

@@ -1,0 +1,53 @@
+//! The film: per-pixel sums of the measurement (box filter), and images written from it.
+
+mod output;
+
+pub use output::{write_image, ImageFormat};
+
+use crate::gpu::layout::FilmPixel;
+use glam::Vec3;
+
+#[derive(Clone, Debug)]
+pub struct Film {
+    pub width: u32,
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    pub sum: Vec<Vec3>,
+    pub sum_sq: Vec<Vec3>,
+}
+
+impl Film {
+    pub fn from_sums(width: u32, height: u32, spp: u32, px: &[FilmPixel]) -> Film {
+        Film {
+            width,
+            height,
+            spp,
+            sum: px.iter().map(|p| Vec3::new(p.sum[0], p.sum[1], p.sum[2])).collect(),
+            sum_sq: px.iter().map(|p| Vec3::new(p.sum_sq[0], p.sum_sq[1], p.sum_sq[2])).collect(),
+        }
+    }
+
+    /// Pixel estimates: the mean of the samples.
+    pub fn mean(&self) -> Vec<Vec3> {
+        let n = self.spp.max(1) as f32;
+        self.sum.iter().map(|s| *s / n).collect()
+    }
+
+    /// Unbiased sample variance of each pixel's samples (per channel).
+    pub fn sample_variance(&self) -> Vec<Vec3> {
+        let n = self.spp as f32;
+        if self.spp < 2 {
+            return vec![Vec3::ZERO; self.sum.len()];
+        }
+        self.sum
+            .iter()
+            .zip(&self.sum_sq)
+            .map(|(s, q)| ((*q - *s * *s / n) / (n - 1.0)).max(Vec3::ZERO))
+            .collect()
+    }
+
+    pub fn count_nonfinite(&self) -> usize {
+        self.sum.iter().chain(&self.sum_sq).filter(|v| !v.is_finite()).count()
+    }
+}

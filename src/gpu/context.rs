@@ -1,0 +1,58 @@
+use anyhow::{anyhow, Context, Result};
+
+/// The adapter and device everything runs on. The adapter comes from the environment
+/// (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME`), else the primary backends' default; the device gets the
+/// adapter's own limits (wgpu's defaults allow only 8 storage buffers per stage).
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    pub limits: wgpu::Limits,
+    pub timestamps: bool,
+}
+
+impl Gpu {
+    pub fn new() -> Result<Gpu> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        // Primary backends unless WGPU_BACKEND says otherwise: GL would add a second llvmpipe.
+        desc.backends = wgpu::Backends::PRIMARY;
+        let instance = wgpu::Instance::new(desc.with_env());
+        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(&instance, None)).map_err(|e| {
+            anyhow!(
+                "no GPU adapter found ({e}). Duality needs a Vulkan driver; without a GPU install Mesa's \
+                 lavapipe: apt-get install -y mesa-vulkan-drivers"
+            )
+        })?;
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let mut features = wgpu::Features::empty();
+        if timestamps {
+            features |= wgpu::Features::TIMESTAMP_QUERY;
+        }
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("duality"),
+            required_features: features,
+            required_limits: limits.clone(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        }))
+        .with_context(|| format!("cannot create a device on adapter '{}'", info.name))?;
+        Ok(Gpu { device, queue, info, limits, timestamps })
+    }
+
+    pub fn describe(&self) -> String {
+        format!("{} ({:?}, {:?}, driver {} {})", self.info.name, self.info.backend, self.info.device_type, self.info.driver, self.info.driver_info)
+    }
+
+    /// Runs `f` inside an error scope: validation errors become an `Err` instead of a panic.
+    pub fn checked<T>(&self, what: &str, f: impl FnOnce() -> T) -> Result<T> {
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let out = f();
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(anyhow!("{what}: {e}"));
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,149 @@
+//! `#[repr(C)]` twins of the structs in shaders/types.wgsl (checked by tests/layout.rs).
+
+use bytemuck::{Pod, Zeroable};
+
+pub use crate::bvh::BvhNode;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Material {
+    pub base_color: [f32; 3],
+    pub kind: u32,
+    pub emission: [f32; 3],
+    pub double_sided: u32,
+}
+
+pub const LIGHT_AREA: u32 = 0;
+pub const LIGHT_POINT: u32 = 1;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Light {
+    pub position: [f32; 3],
+    pub kind: u32,
+    pub emission: [f32; 3],
+    pub tri: u32,
+    pub pmf: f32,
+    pub area: f32,
+    pub double_sided: u32,
+    pub pad: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct AliasEntry {
+    pub q: f32,
+    pub alias_index: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct Globals {
+    pub cam_pos: [f32; 3],
+    pub tan_half_x: f32,
+    pub cam_right: [f32; 3],
+    pub tan_half_y: f32,
+    pub cam_up: [f32; 3],
+    pub lens_radius: f32,
+    pub cam_forward: [f32; 3],
+    pub focus_distance: f32,
+    pub background: [f32; 3],
+    pub light_count: u32,
+    pub width: u32,
+    pub height: u32,
+    pub max_depth: u32,
+    pub rr_depth: u32,
+    pub seed: u32,
+    pub tri_count: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct BatchParams {
+    pub batch_start: u32,
+    pub batch_size: u32,
+    pub sample_index: u32,
+    pub pad: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct PathState {
+    pub origin: [f32; 3],
+    pub pixel: u32,
+    pub dir: [f32; 3],
+    pub depth: u32,
+    pub throughput: [f32; 3],
+    pub pdf_dir: f32,
+    pub radiance: [f32; 3],
+    pub rng: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct Hit {
+    pub t: f32,
+    pub tri: u32,
+    pub b1: f32,
+    pub b2: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ShadowRay {
+    pub origin: [f32; 3],
+    pub t_max: f32,
+    pub dir: [f32; 3],
+    pub path: u32,
+    pub contrib: [f32; 3],
+    pub pad: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct FilmPixel {
+    pub sum: [f32; 4],
+    pub sum_sq: [f32; 4],
+}
+
+pub const MISS: u32 = u32::MAX;
+pub const NO_LIGHT: u32 = u32::MAX;
+pub const WORKGROUP: u32 = 64;
+pub const Q_COUNT: usize = 4;
+pub const S_COUNT: usize = 8;
+pub const S_RAYS: usize = 0;
+pub const S_SHADOW: usize = 2;
+pub const S_NONFINITE: usize = 4;
+
+/// (WGSL name, size, [(field, offset)]) of every shared struct, for the layout test.
+pub type LayoutEntry = (&'static str, usize, Vec<(&'static str, usize)>);
+
+macro_rules! layout_of {
+    ($t:ty, $name:literal, [$($f:ident),*]) => {
+        ($name, std::mem::size_of::<$t>(), vec![$((stringify!($f), std::mem::offset_of!($t, $f))),*])
+    };
+}
+
+pub fn shared_layouts() -> Vec<LayoutEntry> {
+    vec![
+        layout_of!(BvhNode, "BvhNode", [lo, left_or_first, hi, count]),
+        layout_of!(Material, "Material", [base_color, kind, emission, double_sided]),
+        layout_of!(Light, "Light", [position, kind, emission, tri, pmf, area, double_sided, pad]),
+        layout_of!(AliasEntry, "AliasEntry", [q, alias_index]),
+        layout_of!(
+            Globals,
+            "Globals",
+            [
+                cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, background,
+                light_count, width, height, max_depth, rr_depth, seed, tri_count, pad0, pad1
+            ]
+        ),
+        layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, pad]),
+        layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
+        layout_of!(Hit, "Hit", [t, tri, b1, b2]),
+        layout_of!(ShadowRay, "ShadowRay", [origin, t_max, dir, path, contrib, pad]),
+        layout_of!(FilmPixel, "FilmPixel", [sum, sum_sq]),
+    ]
+}

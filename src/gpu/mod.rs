@@ -1,0 +1,8 @@
+//! Device creation, shader composition and the structs shared with WGSL.
+
+mod context;
+pub mod layout;
+pub mod readback;
+pub mod shader;
+
+pub use context::Gpu;

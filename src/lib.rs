@@ -1,0 +1,12 @@
+//! Duality: a physically based wavefront GPU renderer on wgpu.
+//!
+//! Host side: glTF loading ([`scene`]), BVH build ([`bvh`]), film output ([`film`]).
+//! Device side: WGSL stages in `shaders/`, driven by [`render`].
+
+pub mod bvh;
+pub mod cli;
+pub mod film;
+pub mod gpu;
+pub mod render;
+pub mod sampling;
+pub mod scene;

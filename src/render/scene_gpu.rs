@@ -1,0 +1,192 @@
+//! The scene on the GPU: BVH, triangles in BVH order, materials, lights and their alias table.
+
+use crate::bvh::{self, Bvh};
+use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_POINT, NO_LIGHT};
+use crate::gpu::Gpu;
+use crate::sampling::alias_table;
+use crate::scene::{Features, Scene};
+use anyhow::{bail, Result};
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+pub struct SceneGpu {
+    pub bvh: Bvh,
+    pub features: Features,
+    pub lights: Vec<Light>,
+    pub alias: Vec<AliasEntry>,
+    pub tri_count: u32,
+    pub background: Vec3,
+    pub layout: wgpu::BindGroupLayout,
+    pub bind_group: wgpu::BindGroup,
+    pub globals: wgpu::Buffer,
+    buffers: Vec<wgpu::Buffer>,
+}
+
+fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+pub(crate) fn storage_layout(device: &wgpu::Device, label: &str, n: u32, read_only: bool) -> wgpu::BindGroupLayout {
+    let entries: Vec<_> = (0..n).map(|b| storage_entry(b, read_only)).collect();
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
+}
+
+pub(crate) fn bind_all(device: &wgpu::Device, label: &str, layout: &wgpu::BindGroupLayout, buffers: &[&wgpu::Buffer]) -> wgpu::BindGroup {
+    let entries: Vec<_> = buffers
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
+}
+
+/// A storage buffer from `data`, never empty (wgpu refuses zero-sized bindings).
+pub(crate) fn storage_buffer<T: bytemuck::Pod + Default>(device: &wgpu::Device, label: &str, data: &[T], extra: wgpu::BufferUsages) -> wgpu::Buffer {
+    let one = [T::default()];
+    let contents: &[T] = if data.is_empty() { &one } else { data };
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: bytemuck::cast_slice(contents),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | extra,
+    })
+}
+
+impl SceneGpu {
+    pub fn new(gpu: &Gpu, scene: &Scene) -> Result<SceneGpu> {
+        let device = &gpu.device;
+        let features = scene.features();
+        let tris: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.p).collect();
+        let bvh = bvh::build(&tris);
+        let max_binding = gpu.limits.max_storage_buffer_binding_size as u64;
+        let need = (bvh.triangles.len() * 48) as u64;
+        if need > max_binding {
+            bail!(
+                "{}: {} triangles need {} MiB of vertex storage, over this device's storage binding limit of {} MiB",
+                scene.path.display(),
+                bvh.triangles.len(),
+                need >> 20,
+                max_binding >> 20
+            );
+        }
+
+        // Lights in BVH order, chosen ∝ power Φ: area Φ = π·A·avg(Le) per emitting face; point Φ = 4π·avg(I).
+        let mut lights = Vec::new();
+        let mut power = Vec::new();
+        let mut light_of_tri = vec![NO_LIGHT; bvh.triangles.len()];
+        for (i, &src) in bvh.order.iter().enumerate() {
+            let t = &scene.triangles[src as usize];
+            let m = &scene.materials[t.material as usize];
+            if !m.is_emissive() {
+                continue;
+            }
+            let area = t.area();
+            light_of_tri[i] = lights.len() as u32;
+            let faces = if m.double_sided { 2.0 } else { 1.0 };
+            power.push(std::f64::consts::PI * area as f64 * faces * m.emission.element_sum() as f64 / 3.0);
+            lights.push(Light {
+                kind: LIGHT_AREA,
+                emission: m.emission.into(),
+                tri: i as u32,
+                area,
+                double_sided: m.double_sided as u32,
+                ..Default::default()
+            });
+        }
+        for l in &scene.point_lights {
+            power.push(4.0 * std::f64::consts::PI * l.intensity.element_sum() as f64 / 3.0);
+            lights.push(Light { kind: LIGHT_POINT, position: l.position.into(), emission: l.intensity.into(), ..Default::default() });
+        }
+        let (alias, pmf) = alias_table(&power);
+        for (l, p) in lights.iter_mut().zip(&pmf) {
+            l.pmf = *p;
+        }
+
+        let mut verts: Vec<[f32; 4]> = Vec::with_capacity(bvh.triangles.len() * 3);
+        for (i, (tri, &src)) in bvh.triangles.iter().zip(&bvh.order).enumerate() {
+            let mat = scene.triangles[src as usize].material;
+            let w = [f32::from_bits(mat), f32::from_bits(light_of_tri[i]), 0.0];
+            for k in 0..3 {
+                verts.push([tri[k].x, tri[k].y, tri[k].z, w[k]]);
+            }
+        }
+        let materials: Vec<layout::Material> = scene
+            .materials
+            .iter()
+            .map(|m| layout::Material {
+                base_color: m.base_color.into(),
+                kind: m.kind as u32,
+                emission: m.emission.into(),
+                double_sided: m.double_sided as u32,
+            })
+            .collect();
+        let none = wgpu::BufferUsages::empty();
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut buffers = vec![
+            storage_buffer(device, "bvh nodes", &bvh.nodes, none),
+            storage_buffer(device, "triangle vertices", &verts, none),
+            storage_buffer(device, "materials", &materials, none),
+            storage_buffer(device, "lights", &lights, none),
+            storage_buffer(device, "light alias table", &alias, none),
+        ];
+        if features.shading_normals {
+            let normals: Vec<[f32; 4]> = bvh
+                .order
+                .iter()
+                .flat_map(|&src| {
+                    let t = &scene.triangles[src as usize];
+                    let n = t.n.unwrap_or([t.geometric_normal(); 3]);
+                    n.map(|v| [v.x, v.y, v.z, 0.0])
+                })
+                .collect();
+            buffers.push(storage_buffer(device, "shading normals", &normals, none));
+        }
+        let mut entries = vec![wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+            count: None,
+        }];
+        entries.extend((1..=buffers.len() as u32).map(|b| storage_entry(b, true)));
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("scene"), entries: &entries });
+        let mut group_entries = vec![wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }];
+        group_entries.extend(
+            buffers.iter().enumerate().map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32 + 1, resource: b.as_entire_binding() }),
+        );
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
+        Ok(SceneGpu { tri_count: bvh.triangles.len() as u32, background: scene.background, bvh, features, lights, alias, layout, bind_group, globals, buffers })
+    }
+
+    /// Modules that depend on the scene's features (composition; see gpu/shader.rs).
+    pub fn feature_modules(&self) -> Vec<&'static str> {
+        vec![if self.features.shading_normals { "normals" } else { "normals_none" }]
+    }
+
+    /// `override` constants from the features record.
+    pub fn overrides(&self) -> Vec<(&'static str, f64)> {
+        let b = |x: bool| if x { 1.0 } else { 0.0 };
+        vec![
+            ("HAS_AREA_LIGHTS", b(self.features.area_lights)),
+            ("HAS_POINT_LIGHTS", b(self.features.point_lights)),
+            ("HAS_BACKGROUND", b(self.features.background)),
+            ("THIN_LENS", b(self.features.thin_lens)),
+        ]
+    }
+
+    pub fn buffer_bytes(&self) -> u64 {
+        self.buffers.iter().map(|b| b.size()).sum()
+    }
+}

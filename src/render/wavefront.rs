@@ -1,0 +1,374 @@
+//! The wavefront path tracer: a batch of paths in a state buffer, advanced bounce by bounce
+//! through stages that each run only on the paths queued for them (indirect dispatch):
+//!
+//!   generate → { intersect → shade → advance → shadow } × (max_depth + 1) → accumulate
+//!
+//! Each stage is one Rust call and one WGSL entry point of the same name.
+
+use super::profiler::{Profiler, StageTimes};
+use super::scene_gpu::{bind_all, storage_layout, SceneGpu};
+use super::{RenderSettings, Stats};
+use crate::film::Film;
+use crate::gpu::layout::{self, BatchParams, FilmPixel, Globals, Hit, PathState, ShadowRay, WORKGROUP};
+use crate::gpu::{readback, shader, Gpu};
+use crate::scene::{Camera, Scene};
+use anyhow::{bail, Context, Result};
+
+const PARAM_SLOTS: u32 = 64;
+
+struct Pipelines {
+    generate: wgpu::ComputePipeline,
+    intersect: wgpu::ComputePipeline,
+    shade: wgpu::ComputePipeline,
+    advance: wgpu::ComputePipeline,
+    shadow: wgpu::ComputePipeline,
+    accumulate: wgpu::ComputePipeline,
+}
+
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pub scene: SceneGpu,
+    pub settings: RenderSettings,
+    pub camera: Camera,
+    pub batch_size: u32,
+    pipelines: Pipelines,
+    wave_groups: [wgpu::BindGroup; 2],
+    batch_group: wgpu::BindGroup,
+    control_group: wgpu::BindGroup,
+    params: wgpu::Buffer,
+    params_stride: u64,
+    film: wgpu::Buffer,
+    stats: wgpu::Buffer,
+    args: wgpu::Buffer,
+    /// Samples per pixel accumulated so far.
+    pub samples: u32,
+    profiler: Option<Profiler>,
+}
+
+fn rw_buffer(device: &wgpu::Device, label: &str, size: u64, extra: wgpu::BufferUsages) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST | extra,
+        mapped_at_creation: false,
+    })
+}
+
+impl Renderer {
+    pub fn new(gpu: &Gpu, scene: &Scene, settings: RenderSettings) -> Result<Renderer> {
+        let camera = scene.camera(settings.camera.as_deref())?;
+        let scene_gpu = SceneGpu::new(gpu, scene)?;
+        Self::with_scene(gpu, scene_gpu, camera, settings)
+    }
+
+    pub fn with_scene(gpu: &Gpu, scene: SceneGpu, camera: Camera, settings: RenderSettings) -> Result<Renderer> {
+        let device = gpu.device.clone();
+        let (w, h) = (settings.width, settings.height);
+        if w == 0 || h == 0 {
+            bail!("image size {w}×{h}: width and height must be at least 1");
+        }
+        let pixels = w as u64 * h as u64;
+        let max_binding = gpu.limits.max_storage_buffer_binding_size as u64;
+        let film_bytes = pixels * std::mem::size_of::<FilmPixel>() as u64;
+        if film_bytes > max_binding || pixels > u32::MAX as u64 / 2 {
+            bail!(
+                "image {w}×{h} needs a {} MiB film, over this device's storage binding limit of {} MiB",
+                film_bytes >> 20,
+                max_binding >> 20
+            );
+        }
+        // Batch: the whole image if it fits the device, else chunks of it.
+        let per_path = std::mem::size_of::<PathState>() as u64;
+        let device_cap = (max_binding / per_path)
+            .min(gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP as u64)
+            .min(1 << 21);
+        let batch_size = settings.batch_size.map(|b| b as u64).unwrap_or(pixels).clamp(1, pixels).min(device_cap) as u32;
+        let b = batch_size as u64;
+        let none = wgpu::BufferUsages::empty();
+        let paths = rw_buffer(&device, "paths", b * per_path, none);
+        let hits = rw_buffer(&device, "hits", b * std::mem::size_of::<Hit>() as u64, none);
+        let queue_a = rw_buffer(&device, "ray queue A", b * 4, none);
+        let queue_b = rw_buffer(&device, "ray queue B", b * 4, none);
+        let shadow = rw_buffer(&device, "shadow rays", b * std::mem::size_of::<ShadowRay>() as u64, none);
+        let counters = rw_buffer(&device, "queue counters", layout::Q_COUNT as u64 * 4, none);
+        let film = rw_buffer(&device, "film", film_bytes, none);
+        let stats = rw_buffer(&device, "stats", layout::S_COUNT as u64 * 4, none);
+        let args = rw_buffer(&device, "dispatch args", 8 * 4, wgpu::BufferUsages::INDIRECT);
+
+        let wave_layout = storage_layout(&device, "wavefront", 8, false);
+        let control_layout = storage_layout(&device, "control", 1, false);
+        let batch_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("batch"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<BatchParams>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let wave = |qa: &wgpu::Buffer, qb: &wgpu::Buffer| {
+            bind_all(&device, "wavefront", &wave_layout, &[&paths, &hits, qa, qb, &shadow, &counters, &film, &stats])
+        };
+        // Ping-pong: bounce k reads the queue bounce k−1 wrote.
+        let wave_groups = [wave(&queue_a, &queue_b), wave(&queue_b, &queue_a)];
+        let control_group = bind_all(&device, "control", &control_layout, &[&args]);
+        let params_stride = (std::mem::size_of::<BatchParams>() as u64).next_multiple_of(gpu.limits.min_uniform_buffer_offset_alignment as u64);
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("batch params"),
+            size: params_stride * PARAM_SLOTS as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let batch_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("batch"),
+            layout: &batch_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &params,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<BatchParams>() as u64),
+                }),
+            }],
+        });
+
+        let with_control = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("stage + control"),
+            bind_group_layouts: &[Some(&scene.layout), Some(&wave_layout), Some(&batch_layout), Some(&control_layout)],
+            immediate_size: 0,
+        });
+        let plain = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("stage"),
+            bind_group_layouts: &[Some(&scene.layout), Some(&wave_layout), Some(&batch_layout)],
+            immediate_size: 0,
+        });
+        let overrides = scene.overrides();
+        let feature_modules = scene.feature_modules();
+        let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
+            let mut mods = vec!["types", "bindings_scene", "bindings_wavefront"];
+            if control {
+                mods.push("bindings_control");
+            }
+            mods.extend(&feature_modules);
+            mods.extend(["rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "bsdf"]);
+            let path = format!("stages/{name}");
+            mods.push(&path);
+            let src = shader::compose(&mods);
+            let constants = shader::declared_overrides(&src, &overrides);
+            gpu.checked(&format!("building stage '{name}'"), || {
+                let module = shader::create_module(&device, name, &src);
+                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(name),
+                    layout: Some(layout),
+                    module: &module,
+                    entry_point: Some(name),
+                    compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false },
+                    cache: None,
+                })
+            })
+        };
+        let pipelines = Pipelines {
+            generate: stage("generate", &with_control, true)?,
+            intersect: stage("intersect", &plain, false)?,
+            shade: stage("shade", &plain, false)?,
+            advance: stage("advance", &with_control, true)?,
+            shadow: stage("shadow", &plain, false)?,
+            accumulate: stage("accumulate", &plain, false)?,
+        };
+
+        let fov_t = (0.5 * camera.yfov).tan();
+        let globals = Globals {
+            cam_pos: camera.position.into(),
+            tan_half_x: fov_t * w as f32 / h as f32,
+            cam_right: camera.right.into(),
+            tan_half_y: fov_t,
+            cam_up: camera.up.into(),
+            lens_radius: camera.aperture_radius,
+            cam_forward: camera.forward.into(),
+            focus_distance: camera.focus_distance,
+            background: scene.background.into(),
+            light_count: scene.lights.len() as u32,
+            width: w,
+            height: h,
+            max_depth: settings.max_depth,
+            rr_depth: settings.rr_depth,
+            seed: settings.seed,
+            tri_count: scene.tri_count,
+            ..Default::default()
+        };
+        let mut r = Renderer {
+            queue: gpu.queue.clone(),
+            device,
+            scene,
+            settings,
+            camera,
+            batch_size,
+            pipelines,
+            wave_groups,
+            batch_group,
+            control_group,
+            params,
+            params_stride,
+            film,
+            stats,
+            args,
+            samples: 0,
+            profiler: None,
+        };
+        r.write_globals(globals);
+        Ok(r)
+    }
+
+    fn write_globals(&mut self, g: Globals) {
+        self.queue.write_buffer(&self.scene.globals, 0, bytemuck::bytes_of(&g));
+    }
+
+    /// Timestamps for every stage pass from now on (needs TIMESTAMP_QUERY).
+    pub fn enable_profiling(&mut self, gpu: &Gpu) -> Result<()> {
+        if !gpu.timestamps {
+            bail!("adapter '{}' has no timestamp queries: per-stage GPU time is unavailable", gpu.info.name);
+        }
+        self.profiler = Some(Profiler::new(&self.device));
+        Ok(())
+    }
+
+    fn pixels(&self) -> u32 {
+        self.settings.width * self.settings.height
+    }
+
+    /// One stage = one compute pass (so each can carry its own timestamps).
+    fn stage(
+        &mut self,
+        enc: &mut wgpu::CommandEncoder,
+        name: &'static str,
+        parity: usize,
+        params_offset: u32,
+        dispatch: Dispatch,
+    ) {
+        let ts_index = self.profiler.as_mut().and_then(|p| p.next(name));
+        let timestamp_writes = match (&self.profiler, ts_index) {
+            (Some(p), Some(i)) => Some(wgpu::ComputePassTimestampWrites {
+                query_set: &p.query_set,
+                beginning_of_pass_write_index: Some(i),
+                end_of_pass_write_index: Some(i + 1),
+            }),
+            _ => None,
+        };
+        let pipeline = match name {
+            "generate" => &self.pipelines.generate,
+            "intersect" => &self.pipelines.intersect,
+            "shade" => &self.pipelines.shade,
+            "advance" => &self.pipelines.advance,
+            "shadow" => &self.pipelines.shadow,
+            "accumulate" => &self.pipelines.accumulate,
+            _ => unreachable!("unknown stage {name}"),
+        };
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(name), timestamp_writes });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.scene.bind_group, &[]);
+        pass.set_bind_group(1, &self.wave_groups[parity], &[]);
+        pass.set_bind_group(2, &self.batch_group, &[params_offset]);
+        if matches!(name, "generate" | "advance") {
+            pass.set_bind_group(3, &self.control_group, &[]);
+        }
+        match dispatch {
+            Dispatch::Direct(n) => pass.dispatch_workgroups(n, 1, 1),
+            Dispatch::Indirect(offset) => pass.dispatch_workgroups_indirect(&self.args, offset),
+        }
+    }
+
+    /// Encodes one batch: a sample for pixels batch_start .. batch_start + batch_size.
+    fn encode_batch(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32, size: u32) {
+        let groups = size.div_ceil(WORKGROUP);
+        self.stage(enc, "generate", 0, params_offset, Dispatch::Direct(groups));
+        for bounce in 0..=self.settings.max_depth as usize {
+            let parity = bounce % 2;
+            self.stage(enc, "intersect", parity, params_offset, Dispatch::Indirect(0));
+            self.stage(enc, "shade", parity, params_offset, Dispatch::Indirect(0));
+            self.stage(enc, "advance", parity, params_offset, Dispatch::Direct(1));
+            self.stage(enc, "shadow", parity, params_offset, Dispatch::Indirect(12));
+        }
+        self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
+    }
+
+    /// Renders `count` more samples per pixel and submits them (does not wait).
+    pub fn render_samples(&mut self, count: u32) {
+        let pixels = self.pixels();
+        let mut pending: Vec<BatchParams> = Vec::new();
+        let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") });
+        for _ in 0..count {
+            let mut start = 0;
+            while start < pixels {
+                let size = self.batch_size.min(pixels - start);
+                let slot = pending.len() as u32;
+                pending.push(BatchParams { batch_start: start, batch_size: size, sample_index: self.samples, pad: 0 });
+                self.encode_batch(&mut enc, slot * self.params_stride as u32, size);
+                start += size;
+                if pending.len() as u32 == PARAM_SLOTS {
+                    self.submit(enc, &mut pending);
+                    enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") });
+                }
+            }
+            self.samples += 1;
+        }
+        if !pending.is_empty() {
+            self.submit(enc, &mut pending);
+        }
+    }
+
+    fn submit(&mut self, mut enc: wgpu::CommandEncoder, pending: &mut Vec<BatchParams>) {
+        for (i, p) in pending.iter().enumerate() {
+            self.queue.write_buffer(&self.params, i as u64 * self.params_stride, bytemuck::bytes_of(p));
+        }
+        pending.clear();
+        if let Some(p) = &self.profiler {
+            p.resolve(&mut enc);
+        }
+        self.queue.submit([enc.finish()]);
+    }
+
+    /// Blocks until the submitted work is done.
+    pub fn wait(&self) -> Result<()> {
+        self.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
+        Ok(())
+    }
+
+    /// GPU time per stage since the last call (profiling must be on).
+    pub fn stage_times(&mut self) -> Result<StageTimes> {
+        match &mut self.profiler {
+            Some(p) => p.collect(&self.device, &self.queue),
+            None => Ok(StageTimes::default()),
+        }
+    }
+
+    pub fn film(&self) -> Result<Film> {
+        let px: Vec<FilmPixel> = readback::read(&self.device, &self.queue, &self.film, self.pixels() as usize)?;
+        Ok(Film::from_sums(self.settings.width, self.settings.height, self.samples, &px))
+    }
+
+    pub fn stats(&self) -> Result<Stats> {
+        let s: Vec<u32> = readback::read(&self.device, &self.queue, &self.stats, layout::S_COUNT)?;
+        let wide = |i: usize| s[i] as u64 | (s[i + 1] as u64) << 32;
+        Ok(Stats { rays: wide(layout::S_RAYS), shadow_rays: wide(layout::S_SHADOW), nonfinite_samples: wide(layout::S_NONFINITE) })
+    }
+
+    /// Restarts accumulation (film and counters cleared).
+    pub fn clear(&mut self) {
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        enc.clear_buffer(&self.film, 0, None);
+        enc.clear_buffer(&self.stats, 0, None);
+        self.queue.submit([enc.finish()]);
+        self.samples = 0;
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Dispatch {
+    Direct(u32),
+    Indirect(u64),
+}

@@ -1,0 +1,50 @@
+use super::{MaterialKind, Scene};
+use std::fmt;
+
+/// What a scene needs simulated, computed once per scene; pipelines are built from it so that a
+/// scene pays only for its own features (WGSL `override` switches and shader composition).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Features {
+    pub lambertian: bool,
+    pub area_lights: bool,
+    pub point_lights: bool,
+    pub shading_normals: bool,
+    pub background: bool,
+    pub thin_lens: bool,
+}
+
+impl Features {
+    pub fn of(scene: &Scene) -> Features {
+        Features {
+            lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
+            area_lights: scene.emissive_triangle_count() > 0,
+            point_lights: !scene.point_lights.is_empty(),
+            shading_normals: scene.triangles.iter().any(|t| t.n.is_some()),
+            background: scene.background.max_element() > 0.0,
+            thin_lens: scene.cameras.iter().any(|c| !c.is_pinhole()),
+        }
+    }
+
+    /// Whether next-event estimation has anything to sample.
+    pub fn has_lights(&self) -> bool {
+        self.area_lights || self.point_lights
+    }
+}
+
+impl fmt::Display for Features {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut on = Vec::new();
+        let mut push = |b: bool, s: &'static str| {
+            if b {
+                on.push(s)
+            }
+        };
+        push(self.lambertian, "material:lambertian");
+        push(self.area_lights, "light:area");
+        push(self.point_lights, "light:point");
+        push(self.shading_normals, "shading-normals");
+        push(self.background, "background:constant");
+        push(self.thin_lens, "camera:thin-lens");
+        write!(f, "{}", if on.is_empty() { "none".to_string() } else { on.join(" ") })
+    }
+}

@@ -1,0 +1,335 @@
+//! glTF 2.0 → [`Scene`], as `shared/scene-semantics.md` reads it.
+//! Every accessor range is checked before it is read, so malformed files give an error, not a panic.
+
+use super::{Camera, Material, MaterialKind, PointLight, Scene, SceneError, Triangle};
+use glam::{Mat3, Mat4, Vec3};
+use gltf::khr_lights_punctual::Kind as LightKind;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+pub fn load_gltf(path: &Path) -> Result<Scene, SceneError> {
+    let p = path.to_path_buf();
+    // Last line of defence: a panic inside the glTF crate becomes an error naming the file.
+    match std::panic::catch_unwind(|| load_inner(&p)) {
+        Ok(r) => r,
+        Err(_) => Err(SceneError::invalid(path, "malformed glTF (the reader failed)")),
+    }
+}
+
+fn load_inner(path: &Path) -> Result<Scene, SceneError> {
+    let err = |m: String| SceneError::invalid(path, m);
+    if !path.exists() {
+        return Err(err("no such file".into()));
+    }
+    let gltf = gltf::Gltf::open(path).map_err(|e| err(format!("cannot read glTF: {e}")))?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let buffers = gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone())
+        .map_err(|e| err(format!("cannot load buffer: {e}")))?;
+    let doc = &gltf.document;
+    let mut warnings = Warnings::default();
+
+    let materials = load_materials(doc, &mut warnings);
+    let default_material = materials.len() as u32; // glTF's default material, appended below
+    let mut scene = Scene {
+        path: path.to_path_buf(),
+        triangles: Vec::new(),
+        materials,
+        point_lights: Vec::new(),
+        cameras: Vec::new(),
+        background: Vec3::ZERO,
+        warnings: Vec::new(),
+    };
+    let mut used_default = false;
+    let mut dropped = 0usize;
+
+    let gscene = doc.default_scene().or_else(|| doc.scenes().next());
+    let mut camera_nodes: Vec<(usize, Camera)> = Vec::new();
+    if let Some(gscene) = gscene {
+        read_scene_extras(path, &gscene, &mut scene, &mut warnings)?;
+        let mut stack: Vec<(gltf::Node, Mat4)> = gscene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+        let mut guard = 0usize;
+        while let Some((node, parent)) = stack.pop() {
+            guard += 1;
+            if guard > 10_000_000 {
+                return Err(err("node hierarchy has a cycle".into()));
+            }
+            let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+            if !world.is_finite() {
+                return Err(err(format!("node {} has a non-finite transform", node.index())));
+            }
+            if node.skin().is_some() {
+                warnings.add("skins (rendered in the static pose)");
+            }
+            if node.weights().is_some() {
+                warnings.add("morph target weights (ignored)");
+            }
+            if let Some(mesh) = node.mesh() {
+                for prim in mesh.primitives() {
+                    if prim.mode() != gltf::mesh::Mode::Triangles {
+                        warnings.add(&format!("primitive mode {:?} (skipped)", prim.mode()));
+                        continue;
+                    }
+                    if prim.morph_targets().next().is_some() {
+                        warnings.add("morph targets (ignored)");
+                    }
+                    let mat = match prim.material().index() {
+                        Some(i) => i as u32,
+                        None => {
+                            used_default = true;
+                            default_material
+                        }
+                    };
+                    dropped += read_primitive(path, &prim, &buffers, world, mat, &mut scene.triangles)?;
+                }
+            }
+            if let Some(cam) = node.camera() {
+                match cam.projection() {
+                    gltf::camera::Projection::Perspective(p) => {
+                        let yfov = p.yfov();
+                        if !(yfov > 0.0 && yfov < std::f32::consts::PI) {
+                            return Err(err(format!("camera {} has yfov {yfov} outside (0, π)", cam.index())));
+                        }
+                        let name = cam.name().or(node.name()).map(str::to_string);
+                        let mut c = Camera::from_world(name, world, yfov);
+                        read_lens(path, &cam, &mut c)?;
+                        camera_nodes.push((node.index(), c));
+                    }
+                    gltf::camera::Projection::Orthographic(_) => {
+                        warnings.add("orthographic cameras (skipped)");
+                    }
+                }
+            }
+            if let Some(light) = node.light() {
+                let colour = Vec3::from(light.color()) * light.intensity();
+                if light.range().is_some() {
+                    warnings.add("light range (ignored, no cut-off)");
+                }
+                match light.kind() {
+                    LightKind::Point => {
+                        scene.point_lights.push(PointLight { position: world.transform_point3(Vec3::ZERO), intensity: colour })
+                    }
+                    LightKind::Directional => warnings.add("directional lights (not yet supported, skipped)"),
+                    LightKind::Spot { .. } => warnings.add("spot lights (not yet supported, skipped)"),
+                }
+            }
+            for child in node.children() {
+                stack.push((child, world));
+            }
+        }
+    }
+    // First camera node in the order of glTF's `nodes` array.
+    camera_nodes.sort_by_key(|(i, _)| *i);
+    scene.cameras = camera_nodes.into_iter().map(|(_, c)| c).collect();
+    if doc.animations().next().is_some() {
+        warnings.add("animations (rendered in the static pose)");
+    }
+    if used_default {
+        // glTF's default material is metallic 1, roughness 1 (a rough white metal).
+        warnings.add("glTF default material (metallic 1) rendered as Lambertian until metals land");
+        scene.materials.push(Material::lambertian("default", Vec3::ONE));
+    }
+    if dropped > 0 {
+        warnings.add(&format!("{dropped} degenerate triangles (dropped)"));
+    }
+    if scene.materials.is_empty() {
+        scene.materials.push(Material::lambertian("default", Vec3::ONE));
+    }
+    scene.warnings = warnings.finish();
+    scene.apply_no_light_rule();
+    Ok(scene)
+}
+
+/// Warnings counted per feature, so a large scene prints each once.
+#[derive(Default)]
+struct Warnings(BTreeMap<String, usize>);
+
+impl Warnings {
+    fn add(&mut self, what: &str) {
+        *self.0.entry(what.to_string()).or_default() += 1;
+    }
+    fn finish(self) -> Vec<String> {
+        self.0.into_iter().map(|(k, n)| if n > 1 { format!("{k} (×{n})") } else { k }).collect()
+    }
+}
+
+fn load_materials(doc: &gltf::Document, w: &mut Warnings) -> Vec<Material> {
+    doc.materials()
+        .map(|m| {
+            let name = m.name().map(str::to_string).unwrap_or_else(|| format!("material {}", m.index().unwrap_or(0)));
+            let pbr = m.pbr_metallic_roughness();
+            let bc = pbr.base_color_factor();
+            let strength = m.emissive_strength().unwrap_or(1.0);
+            let emission = Vec3::from(m.emissive_factor()) * strength;
+            let specular = m.specular().map(|s| s.specular_factor()).unwrap_or(1.0);
+            let mut unsupported = Vec::new();
+            if pbr.metallic_factor() > 0.0 {
+                unsupported.push("metallic > 0");
+            } else if specular > 0.0 {
+                unsupported.push("specular layer (KHR_materials_specular factor > 0)");
+            }
+            if m.transmission().is_some() {
+                unsupported.push("KHR_materials_transmission");
+            }
+            if pbr.base_color_texture().is_some() {
+                unsupported.push("baseColorTexture");
+            }
+            if m.emissive_texture().is_some() {
+                unsupported.push("emissiveTexture");
+            }
+            if m.normal_texture().is_some() {
+                unsupported.push("normalTexture");
+            }
+            if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
+                unsupported.push("alphaMode (rendered opaque)");
+            }
+            for u in unsupported {
+                w.add(&format!("{u} in material '{name}' (rendered as Lambertian with its baseColor)"));
+            }
+            Material {
+                name,
+                kind: MaterialKind::Lambertian,
+                base_color: Vec3::new(bc[0], bc[1], bc[2]).clamp(Vec3::ZERO, Vec3::ONE),
+                emission: emission.max(Vec3::ZERO),
+                double_sided: m.double_sided(),
+            }
+        })
+        .collect()
+}
+
+fn read_scene_extras(path: &Path, s: &gltf::Scene, scene: &mut Scene, w: &mut Warnings) -> Result<(), SceneError> {
+    let Some(raw) = s.extras() else { return Ok(()) };
+    let v: serde_json::Value =
+        serde_json::from_str(raw.get()).map_err(|e| SceneError::invalid(path, format!("scene extras: {e}")))?;
+    if let Some(bg) = v.get("background") {
+        let a = bg.as_array().filter(|a| a.len() == 3).and_then(|a| {
+            let f: Vec<f32> = a.iter().filter_map(|x| x.as_f64().map(|x| x as f32)).collect();
+            (f.len() == 3 && f.iter().all(|x| x.is_finite() && *x >= 0.0)).then(|| Vec3::new(f[0], f[1], f[2]))
+        });
+        scene.background =
+            a.ok_or_else(|| SceneError::invalid(path, "scene extras: background must be an RGB array of 3 non-negative numbers"))?;
+    }
+    if v.get("environment").is_some() {
+        w.add("environment maps (not yet supported, ignored)");
+    }
+    Ok(())
+}
+
+fn read_lens(path: &Path, cam: &gltf::Camera, c: &mut Camera) -> Result<(), SceneError> {
+    let Some(raw) = cam.extras() else { return Ok(()) };
+    let v: serde_json::Value =
+        serde_json::from_str(raw.get()).map_err(|e| SceneError::invalid(path, format!("camera extras: {e}")))?;
+    let num = |k: &str| v.get(k).and_then(|x| x.as_f64()).map(|x| x as f32);
+    if let Some(r) = num("aperture_radius") {
+        if !(r >= 0.0 && r.is_finite()) {
+            return Err(SceneError::invalid(path, format!("camera {}: aperture_radius {r} must be ≥ 0", cam.index())));
+        }
+        c.aperture_radius = r;
+    }
+    if let Some(d) = num("focus_distance") {
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(SceneError::invalid(path, format!("camera {}: focus_distance {d} must be > 0", cam.index())));
+        }
+        c.focus_distance = d;
+    }
+    Ok(())
+}
+
+/// Bytes of one accessor element, checked against its view and buffer.
+fn check_accessor(path: &Path, a: &gltf::Accessor, buffers: &[gltf::buffer::Data], what: &str) -> Result<(), SceneError> {
+    let err = |m: String| SceneError::invalid(path, format!("accessor {} ({what}): {m}", a.index()));
+    if a.sparse().is_some() {
+        return Err(err("sparse accessors are not supported".into()));
+    }
+    let Some(view) = a.view() else { return Err(err("has no buffer view".into())) };
+    let buf = view.buffer();
+    let data_len = buffers.get(buf.index()).map(|d| d.len()).ok_or_else(|| err("buffer missing".into()))?;
+    if view.offset() + view.length() > data_len {
+        return Err(err(format!(
+            "buffer view {} (offset {} + length {}) overruns buffer {} of {} bytes",
+            view.index(),
+            view.offset(),
+            view.length(),
+            buf.index(),
+            data_len
+        )));
+    }
+    let elem = a.size();
+    let stride = view.stride().unwrap_or(elem);
+    if a.count() > 0 {
+        let need = a.offset() + stride * (a.count() - 1) + elem;
+        if need > view.length() {
+            return Err(err(format!("{} elements need {need} bytes, buffer view {} has {}", a.count(), view.index(), view.length())));
+        }
+    }
+    Ok(())
+}
+
+/// Appends the primitive's triangles in world space; returns how many degenerate ones it dropped.
+fn read_primitive(
+    path: &Path,
+    prim: &gltf::Primitive,
+    buffers: &[gltf::buffer::Data],
+    world: Mat4,
+    material: u32,
+    out: &mut Vec<Triangle>,
+) -> Result<usize, SceneError> {
+    let err = |m: String| SceneError::invalid(path, m);
+    let pos_acc = prim.get(&gltf::Semantic::Positions).ok_or_else(|| err("primitive without POSITION".into()))?;
+    check_accessor(path, &pos_acc, buffers, "POSITION")?;
+    if let Some(a) = prim.get(&gltf::Semantic::Normals) {
+        check_accessor(path, &a, buffers, "NORMAL")?;
+    }
+    if let Some(a) = prim.indices() {
+        check_accessor(path, &a, buffers, "indices")?;
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+    let positions: Vec<Vec3> =
+        reader.read_positions().ok_or_else(|| err("cannot read POSITION".into()))?.map(Vec3::from).collect();
+    let normals: Option<Vec<Vec3>> = reader.read_normals().map(|n| n.map(Vec3::from).collect());
+    if let Some(n) = &normals {
+        if n.len() != positions.len() {
+            return Err(err(format!("NORMAL has {} elements, POSITION {}", n.len(), positions.len())));
+        }
+    }
+    let indices: Vec<u32> = match reader.read_indices() {
+        Some(i) => i.into_u32().collect(),
+        None => (0..positions.len() as u32).collect(),
+    };
+    if let Some(&bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+        return Err(err(format!(
+            "index {bad} is out of range: the primitive has {} vertices (mesh accessor {})",
+            positions.len(),
+            prim.indices().map(|a| a.index()).unwrap_or(0)
+        )));
+    }
+    if indices.len() % 3 != 0 {
+        return Err(err(format!("{} indices is not a multiple of 3", indices.len())));
+    }
+    let flip = world.determinant() < 0.0;
+    let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
+    let mut dropped = 0;
+    for tri in indices.chunks_exact(3) {
+        let mut idx = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+        if flip {
+            idx.swap(1, 2); // glTF: a negative determinant reverses the winding
+        }
+        let p = idx.map(|i| world.transform_point3(positions[i]));
+        let n = normals.as_ref().map(|n| idx.map(|i| (normal_matrix * n[i]).normalize_or_zero()));
+        let t = Triangle { p, n, material };
+        let a = t.area();
+        if !(a > 0.0 && a.is_finite()) || !p.iter().all(|q| q.is_finite()) {
+            dropped += 1;
+            continue;
+        }
+        // A zero or NaN shading normal falls back to the geometric one.
+        let t = match t.n {
+            Some(n) if n.iter().any(|v| !v.is_finite() || *v == Vec3::ZERO) => {
+                let ng = t.geometric_normal();
+                Triangle { n: Some(n.map(|v| if v.is_finite() && v != Vec3::ZERO { v } else { ng })), ..t }
+            }
+            _ => t,
+        };
+        out.push(t);
+    }
+    Ok(dropped)
+}

@@ -1,0 +1,168 @@
+//! Scene description after loading: world-space triangles, materials, lights, cameras.
+//! What each quantity means physically is fixed by `shared/scene-semantics.md`.
+
+mod camera;
+mod features;
+mod gltf_load;
+pub mod mesh;
+
+pub use camera::Camera;
+pub use features::Features;
+pub use gltf_load::load_gltf;
+
+use glam::Vec3;
+use std::path::PathBuf;
+
+/// Errors while reading a scene; each names the file and the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{path}: {message}")]
+    Invalid { path: PathBuf, message: String },
+    #[error("{path}: camera '{name}' not found (the scene has: {available})")]
+    NoSuchCamera { path: PathBuf, name: String, available: String },
+}
+
+impl SceneError {
+    pub fn invalid(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        SceneError::Invalid { path: path.into(), message: message.into() }
+    }
+}
+
+/// Material model kinds; issue 4 adds the rest of scene-semantics.md.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MaterialKind {
+    Lambertian = 0,
+}
+
+#[derive(Clone, Debug)]
+pub struct Material {
+    pub name: String,
+    pub kind: MaterialKind,
+    /// Linear RGB albedo (`baseColorFactor`).
+    pub base_color: Vec3,
+    /// Radiance L_e (W·sr⁻¹·m⁻²), already multiplied by `KHR_materials_emissive_strength`.
+    pub emission: Vec3,
+    /// Emits from both faces (glTF `doubleSided`).
+    pub double_sided: bool,
+}
+
+impl Material {
+    pub fn lambertian(name: &str, base_color: Vec3) -> Self {
+        Material {
+            name: name.to_string(),
+            kind: MaterialKind::Lambertian,
+            base_color,
+            emission: Vec3::ZERO,
+            double_sided: false,
+        }
+    }
+    pub fn emissive(mut self, emission: Vec3, double_sided: bool) -> Self {
+        self.emission = emission;
+        self.double_sided = double_sided;
+        self
+    }
+    pub fn is_emissive(&self) -> bool {
+        self.emission.max_element() > 0.0
+    }
+}
+
+/// `KHR_lights_punctual` point light: radiant intensity I = color × intensity (W·sr⁻¹).
+#[derive(Clone, Debug)]
+pub struct PointLight {
+    pub position: Vec3,
+    pub intensity: Vec3,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Triangle {
+    pub p: [Vec3; 3],
+    /// Shading normals (glTF `NORMAL`), world space, unit length.
+    pub n: Option<[Vec3; 3]>,
+    pub material: u32,
+}
+
+impl Triangle {
+    /// Geometric normal normalize(cross(p1 - p0, p2 - p0)) (scene-semantics.md).
+    pub fn geometric_normal(&self) -> Vec3 {
+        (self.p[1] - self.p[0]).cross(self.p[2] - self.p[0]).normalize()
+    }
+    pub fn area(&self) -> f32 {
+        0.5 * (self.p[1] - self.p[0]).cross(self.p[2] - self.p[0]).length()
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub path: PathBuf,
+    pub triangles: Vec<Triangle>,
+    pub materials: Vec<Material>,
+    pub point_lights: Vec<PointLight>,
+    pub cameras: Vec<Camera>,
+    /// Constant background radiance (black unless the scene's extras say otherwise).
+    pub background: Vec3,
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for t in &self.triangles {
+            for p in t.p {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        for l in &self.point_lights {
+            lo = lo.min(l.position);
+            hi = hi.max(l.position);
+        }
+        if lo.x > hi.x {
+            (Vec3::ZERO, Vec3::ZERO)
+        } else {
+            (lo, hi)
+        }
+    }
+
+    pub fn features(&self) -> Features {
+        Features::of(self)
+    }
+
+    pub fn emissive_triangle_count(&self) -> usize {
+        self.triangles
+            .iter()
+            .filter(|t| self.materials[t.material as usize].is_emissive())
+            .count()
+    }
+
+    /// The camera to render: the one named, else the first.
+    pub fn camera(&self, name: Option<&str>) -> Result<Camera, SceneError> {
+        match name {
+            None => Ok(self.cameras.first().cloned().unwrap_or_else(|| Camera::framing(self.bounds()))),
+            Some(n) => self.cameras.iter().find(|c| c.name.as_deref() == Some(n)).cloned().ok_or_else(|| {
+                SceneError::NoSuchCamera {
+                    path: self.path.clone(),
+                    name: n.to_string(),
+                    available: if self.cameras.is_empty() {
+                        "no cameras".into()
+                    } else {
+                        self.cameras
+                            .iter()
+                            .enumerate()
+                            .map(|(i, c)| c.name.clone().unwrap_or_else(|| format!("#{i} (unnamed)")))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    },
+                }
+            }),
+        }
+    }
+
+    /// Scene-semantics.md: a scene with no light at all is lit by a white background of radiance 1.
+    pub(crate) fn apply_no_light_rule(&mut self) {
+        if self.emissive_triangle_count() == 0 && self.point_lights.is_empty() && self.background == Vec3::ZERO {
+            self.background = Vec3::ONE;
+            self.warnings.push("the scene has no light: lit by a constant white background of radiance 1".into());
+        }
+    }
+}
