@@ -90,13 +90,20 @@ fn intersect_box(n: BvhNode, o: vec3f, inv_d: vec3f, t_max: f32) -> f32 {
     return select(-1.0, enter, enter <= exit);
 }
 
+// 1/d with ±F32_MAX for zero components: 0·∞ would give NaN in the slab test (a ray in a slab's
+// plane), and NaN in min/max is undefined on GPUs.
+fn safe_inverse(d: vec3f) -> vec3f {
+    let big = select(vec3f(-F32_MAX), vec3f(F32_MAX), d >= vec3f(0.0));
+    return select(1.0 / d, big, d == vec3f(0.0));
+}
+
 // Closest hit along o + t·d, t in (0, t_max); any_hit returns at the first one found.
 fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool) -> Hit {
     var best = Hit(t_max_in, MISS, 0.0, 0.0);
     if arrayLength(&nodes) == 0u || globals.tri_count == 0u {
         return best;
     }
-    let inv_d = 1.0 / d;
+    let inv_d = safe_inverse(d);
     var stack: array<u32, STACK_SIZE>;
     var sp = 0u;
     var node = 0u;

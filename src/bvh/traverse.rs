@@ -19,6 +19,11 @@ pub struct Hit {
     pub b2: f32,
 }
 
+/// 1/d with ±f32::MAX for zero components (the twin of `safe_inverse` in bvh.wgsl): no 0·∞ NaN.
+pub fn safe_inverse(d: Vec3) -> Vec3 {
+    Vec3::select(d.cmpeq(Vec3::ZERO), Vec3::splat(f32::MAX).copysign(d), Vec3::ONE / d)
+}
+
 /// Slab test, t_max widened by 1 + 2γ(3) as in pbrt-v4 so rounding never culls a box that is hit.
 pub fn intersect_box(n: &BvhNode, o: Vec3, inv_d: Vec3, t_max: f32) -> Option<f32> {
     let t0 = (Vec3::from(n.lo) - o) * inv_d;
@@ -35,7 +40,7 @@ impl Bvh {
         if self.nodes.is_empty() {
             return None;
         }
-        let inv_d = Vec3::ONE / ray.d;
+        let inv_d = safe_inverse(ray.d);
         let mut best: Option<Hit> = None;
         let mut t_max = ray.t_max;
         let mut stack = [0u32; MAX_DEPTH];

@@ -101,6 +101,16 @@ pub struct ShadowRay {
     pub pad: u32,
 }
 
+/// Test-kernel ray (shaders/tests/trace_rays.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TestRay {
+    pub o: [f32; 3],
+    pub t_max: f32,
+    pub d: [f32; 3],
+    pub any_hit: u32,
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct FilmPixel {
@@ -145,5 +155,6 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
         layout_of!(ShadowRay, "ShadowRay", [origin, t_max, dir, path, contrib, pad]),
         layout_of!(FilmPixel, "FilmPixel", [sum, sum_sq]),
+        layout_of!(TestRay, "TestRay", [o, t_max, d, any_hit]),
     ]
 }

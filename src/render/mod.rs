@@ -3,6 +3,7 @@
 
 mod profiler;
 mod scene_gpu;
+pub mod trace;
 mod wavefront;
 
 pub use profiler::StageTimes;

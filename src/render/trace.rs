@@ -1,0 +1,62 @@
+//! Ray queries through the renderer's own WGSL traversal, for tests and tools
+//! (shaders/tests/trace_rays.wgsl: a test entry point over the library function).
+
+use super::scene_gpu::{bind_all, storage_buffer, SceneGpu};
+use crate::gpu::layout::{Globals, Hit, TestRay, WORKGROUP};
+use crate::gpu::{readback, shader, Gpu};
+use anyhow::Result;
+
+pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<Hit>> {
+    let device = &gpu.device;
+    let globals = Globals { tri_count: scene.tri_count, ..Default::default() };
+    gpu.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
+    let mut mods = vec!["types", "bindings_scene"];
+    mods.extend(scene.feature_modules());
+    mods.extend(["math", "bvh", "tests/trace_rays"]);
+    let src = shader::compose(&mods);
+    let io_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("test rays"),
+        entries: &[0u32, 1].map(|b| wgpu::BindGroupLayoutEntry {
+            binding: b,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: b == 0 },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }),
+    });
+    let pipeline = gpu.checked("building trace_rays", || {
+        let module = shader::create_module(device, "trace_rays", &src);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: None,
+            bind_group_layouts: &[Some(&scene.layout), Some(&io_layout)],
+            immediate_size: 0,
+        });
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("trace_rays"),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("trace_rays"),
+            compilation_options: Default::default(),
+            cache: None,
+        })
+    })?;
+    let ray_buf = storage_buffer(device, "test rays", rays, wgpu::BufferUsages::empty());
+    let hit_buf = storage_buffer(device, "test hits", &vec![Hit::default(); rays.len()], wgpu::BufferUsages::empty());
+    let group = bind_all(device, "test rays", &io_layout, &[&ray_buf, &hit_buf]);
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &scene.bind_group, &[]);
+        pass.set_bind_group(1, &group, &[]);
+        let groups = (rays.len() as u32).div_ceil(WORKGROUP);
+        let max = gpu.limits.max_compute_workgroups_per_dimension;
+        anyhow::ensure!(groups <= max, "{} rays exceed one dispatch", rays.len());
+        pass.dispatch_workgroups(groups.max(1), 1, 1);
+    }
+    gpu.queue.submit([enc.finish()]);
+    readback::read(device, &gpu.queue, &hit_buf, rays.len())
+}

@@ -1,0 +1,53 @@
+#![allow(dead_code)]
+//! Shared helpers: the adapter (lavapipe in CI), small renders, statistics.
+
+use duality::film::Film;
+use duality::gpu::Gpu;
+use duality::render::{RenderSettings, Renderer, Stats};
+use duality::scene::Scene;
+use std::path::PathBuf;
+
+pub fn gpu() -> Gpu {
+    Gpu::new().expect("these tests need a Vulkan adapter (lavapipe: apt-get install -y mesa-vulkan-drivers)")
+}
+
+pub fn repo_path(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+pub fn cornell_box() -> Scene {
+    duality::scene::load_gltf(&repo_path("scenes/cornell-box/cornell-box.gltf")).expect("Cornell box loads")
+}
+
+pub fn render(gpu: &Gpu, scene: &Scene, settings: RenderSettings, spp: u32) -> (Film, Stats) {
+    let mut r = Renderer::new(gpu, scene, settings).expect("renderer");
+    r.render_samples(spp);
+    r.wait().unwrap();
+    (r.film().unwrap(), r.stats().unwrap())
+}
+
+/// No NaN or Inf anywhere on the film, and none dropped on the way.
+pub fn assert_finite(film: &Film, stats: &Stats) {
+    assert_eq!(film.count_nonfinite(), 0, "non-finite values on the film");
+    assert_eq!(stats.nonfinite_samples, 0, "non-finite samples reached accumulate");
+}
+
+/// Two-sided normal quantile for tail probability p (Acklam's rational approximation, |err| < 1e-9).
+pub fn normal_quantile(p: f64) -> f64 {
+    // Returns z with P(|Z| > z) = p.
+    let q = 1.0 - p / 2.0;
+    let a = [-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02, 1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00];
+    let b = [-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02, 6.680131188771972e+01, -1.328068155288572e+01];
+    let c = [-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00, -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00];
+    let d = [7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00, 3.754408661907416e+00];
+    let pl = 0.02425;
+    if q > 1.0 - pl {
+        let r = (-2.0 * (1.0 - q).ln()).sqrt();
+        -(((((c[0] * r + c[1]) * r + c[2]) * r + c[3]) * r + c[4]) * r + c[5]) / ((((d[0] * r + d[1]) * r + d[2]) * r + d[3]) * r + 1.0)
+    } else {
+        let r = q - 0.5;
+        let s = r * r;
+        (((((a[0] * s + a[1]) * s + a[2]) * s + a[3]) * s + a[4]) * s + a[5]) * r
+            / (((((b[0] * s + b[1]) * s + b[2]) * s + b[3]) * s + b[4]) * s + 1.0)
+    }
+}

@@ -1,0 +1,44 @@
+//! Every #[repr(C)] struct shared with WGSL has naga's reflected size and member offsets.
+
+use duality::gpu::{layout::shared_layouts, shader};
+
+#[test]
+fn rust_structs_match_naga_layout() {
+    let src = shader::compose(&["types", "bindings_scene", "normals_none", "math", "bvh", "tests/trace_rays"]);
+    let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).expect("layout");
+    for (name, size, fields) in shared_layouts() {
+        let (handle, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("WGSL has no struct {name}"));
+        let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("{name} is not a struct") };
+        assert_eq!(*span as usize, size, "{name}: WGSL size {span}, Rust {size}");
+        assert_eq!(layouter[handle].size as usize, size, "{name}: layouter size");
+        assert_eq!(members.len(), fields.len(), "{name}: member count");
+        for (m, (f, off)) in members.iter().zip(&fields) {
+            assert_eq!(m.name.as_deref(), Some(*f), "{name}: member order");
+            assert_eq!(m.offset as usize, *off, "{name}.{f}: WGSL offset {}, Rust {off}", m.offset);
+        }
+    }
+}
+
+/// Every stage, composed for either normals variant, is valid WGSL that naga accepts.
+#[test]
+fn every_stage_validates() {
+    for normals in ["normals", "normals_none"] {
+        for stage in ["generate", "intersect", "shade", "advance", "shadow", "accumulate"] {
+            let path = format!("stages/{stage}");
+            let src = shader::compose(&[
+                "types", "bindings_scene", "bindings_wavefront", "bindings_control", normals, "rng", "math", "sampling", "bvh",
+                "camera", "interaction", "lights", "bsdf", &path,
+            ]);
+            let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&src)));
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{stage} ({normals}): {e:?}"));
+        }
+    }
+}
