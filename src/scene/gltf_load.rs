@@ -23,6 +23,25 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     }
     let gltf = gltf::Gltf::open(path).map_err(|e| err(format!("cannot read glTF: {e}")))?;
     let base = path.parent().unwrap_or(Path::new("."));
+    for b in gltf.document.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = b.source() {
+            if !uri.starts_with("data:") {
+                let file = base.join(uri);
+                if !file.is_file() {
+                    return Err(err(format!("buffer {} refers to '{}', which does not exist", b.index(), file.display())));
+                }
+                let len = std::fs::metadata(&file).map(|m| m.len()).unwrap_or(0);
+                if len < b.length() as u64 {
+                    return Err(err(format!(
+                        "buffer {} ('{}') has {len} bytes, the file says byteLength {} (truncated?)",
+                        b.index(),
+                        file.display(),
+                        b.length()
+                    )));
+                }
+            }
+        }
+    }
     let buffers = gltf::import_buffers(&gltf.document, Some(base), gltf.blob.clone())
         .map_err(|e| err(format!("cannot load buffer: {e}")))?;
     let doc = &gltf.document;

@@ -51,3 +51,22 @@ pub fn normal_quantile(p: f64) -> f64 {
             / (((((b[0] * s + b[1]) * s + b[2]) * s + b[3]) * s + b[4]) * s + 1.0)
     }
 }
+
+/// Mean of channel c's samples over the pixels `select` picks, and the standard error of that
+/// mean from the sample variance.
+pub fn mean_and_sigma(film: &Film, c: usize, select: impl Fn(u32, u32) -> bool) -> (f64, f64) {
+    let (mut sum, mut sum_sq, mut count) = (0.0f64, 0.0f64, 0.0f64);
+    for y in 0..film.height {
+        for x in 0..film.width {
+            if select(x, y) {
+                let i = (y * film.width + x) as usize;
+                sum += film.sum[i][c] as f64;
+                sum_sq += film.sum_sq[i][c] as f64;
+                count += film.spp as f64;
+            }
+        }
+    }
+    let mean = sum / count;
+    let var = ((sum_sq / count - mean * mean) * count / (count - 1.0)).max(0.0);
+    (mean, (var / count).sqrt())
+}

@@ -1,0 +1,48 @@
+//! Same scene, seed and settings → bitwise-identical images; no NaN/Inf on any test render.
+
+mod common;
+
+use duality::render::RenderSettings;
+
+fn settings(seed: u32, batch: Option<u32>) -> RenderSettings {
+    RenderSettings { width: 48, height: 40, seed, batch_size: batch, ..Default::default() }
+}
+
+#[test]
+fn same_seed_renders_bitwise_identical_images() {
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    let (a, sa) = common::render(&gpu, &scene, settings(5, None), 8);
+    let (b, sb) = common::render(&gpu, &scene, settings(5, None), 8);
+    common::assert_finite(&a, &sa);
+    common::assert_finite(&b, &sb);
+    let bits = |f: &duality::film::Film| f.sum.iter().flat_map(|v| v.to_array()).map(f32::to_bits).collect::<Vec<_>>();
+    assert!(bits(&a) == bits(&b), "two renders with the same seed differ");
+    assert_eq!(sa.rays, sb.rays);
+    // Batch size changes scheduling, not the samples.
+    let (c, _) = common::render(&gpu, &scene, settings(5, Some(333)), 8);
+    assert!(bits(&a) == bits(&c), "batch size changed the image");
+    // And the seed does matter.
+    let (d, _) = common::render(&gpu, &scene, settings(6, None), 8);
+    assert!(bits(&a) != bits(&d), "a different seed gave the same image");
+}
+
+#[test]
+fn cornell_box_converges_and_is_finite() {
+    // relMSE against a 256-spp reference falls as 1/N: expected ratio between 4 and 16 spp is
+    // (1/4 + 1/256) / (1/16 + 1/256) = 3.8; demand 2. (relMSE, not MSE: the light's edge pixels
+    // would dominate a plain sum of squares.)
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    let rel_mse = |a: &[glam::Vec3], r: &[glam::Vec3]| {
+        a.iter().zip(r).map(|(x, y)| ((*x - *y) * (*x - *y) / (*y * *y + glam::Vec3::splat(0.01))).element_sum() as f64).sum::<f64>()
+            / (3 * a.len()) as f64
+    };
+    let (reference, s) = common::render(&gpu, &scene, settings(100, None), 256);
+    common::assert_finite(&reference, &s);
+    let r = reference.mean();
+    let (f4, _) = common::render(&gpu, &scene, settings(1, None), 4);
+    let (f16, _) = common::render(&gpu, &scene, settings(2, None), 16);
+    let (e4, e16) = (rel_mse(&f4.mean(), &r), rel_mse(&f16.mean(), &r));
+    assert!(e4 > 2.0 * e16, "error did not fall: relMSE 4 spp {e4:.4}, 16 spp {e16:.4}");
+}
