@@ -154,32 +154,92 @@ def rotated_box(cx, cz, sx, sz, angle_deg, y0, y1):
     return box_quads(pts, y0, y1)
 
 
-def cornell_box():
-    """The Cornell box (after the Cornell program's measured data, in metres): white, red and
-    green Lambertian walls, a tall and a short box, and a quad light just under the ceiling."""
-    b = Builder()
+W, H, D = 0.55, 0.55, 0.55  # Cornell box: x in [-W/2, W/2], y in [0, H], z in [-D/2, D/2]; open at +z
+
+
+def cornell_walls(b, boxes=True):
     white = b.material("white", (0.725, 0.71, 0.68))
     red = b.material("red", (0.63, 0.065, 0.05))
     green = b.material("green", (0.14, 0.45, 0.091))
-    light = b.material("light", (0.78, 0.78, 0.78), emission=(17.0, 12.0, 4.0))
-    W, H, D = 0.55, 0.55, 0.55  # x in [-W/2, W/2], y in [0, H], z in [-D/2, D/2]; open at +z
     x0, x1, z0, z1 = -W / 2, W / 2, -D / 2, D / 2
     b.mesh("floor", [[(x0, 0, z0), (x0, 0, z1), (x1, 0, z1), (x1, 0, z0)]], white)
     b.mesh("ceiling", [[(x0, H, z0), (x1, H, z0), (x1, H, z1), (x0, H, z1)]], white)
     b.mesh("back", [[(x0, 0, z0), (x1, 0, z0), (x1, H, z0), (x0, H, z0)]], white)
     b.mesh("left", [[(x0, 0, z0), (x0, H, z0), (x0, H, z1), (x0, 0, z1)]], red)
     b.mesh("right", [[(x1, 0, z0), (x1, 0, z1), (x1, H, z1), (x1, H, z0)]], green)
-    # Light: 0.13 × 0.105 m, facing down, 1 mm under the ceiling.
-    ly = H - 0.001
-    lx, lz = 0.065, 0.0525
-    b.mesh("light", [[(-lx, ly, -lz), (lx, ly, -lz), (lx, ly, lz), (-lx, ly, lz)]], light)
-    b.mesh("tall_box", rotated_box(-0.09, -0.08, 0.165, 0.165, 17.0, 0.0, 0.33), white)
-    b.mesh("short_box", rotated_box(0.095, 0.09, 0.165, 0.165, -17.0, 0.0, 0.165), white)
+    if boxes:
+        b.mesh("tall_box", rotated_box(-0.09, -0.08, 0.165, 0.165, 17.0, 0.0, 0.33), white)
+        b.mesh("short_box", rotated_box(0.095, 0.09, 0.165, 0.165, -17.0, 0.0, 0.165), white)
     b.camera("camera", (0.0, H / 2, 1.05), (0.0, H / 2, 0.0), 39.3)
+    return white
+
+
+def ceiling_light(b, x_lo, x_hi, z_lo, z_hi, y, radiance):
+    light = b.material("light", (0.78, 0.78, 0.78), emission=radiance)
+    # Counter-clockwise seen from below: the light faces down.
+    b.mesh("light", [[(x_lo, y, z_lo), (x_hi, y, z_lo), (x_hi, y, z_hi), (x_lo, y, z_hi)]], light)
+
+
+def cornell_box():
+    """The Cornell box (after the Cornell program's measured data, in metres): white, red and
+    green Lambertian walls, a tall and a short box, and a 0.13 x 0.105 m quad light 1 mm under
+    the ceiling."""
+    b = Builder()
+    cornell_walls(b)
+    ceiling_light(b, -0.065, 0.065, -0.0525, 0.0525, H - 0.001, (17.0, 12.0, 4.0))
     b.write("cornell-box")
 
 
-SCENES = {"cornell-box": cornell_box}
+def point_box():
+    """The Cornell box lit by a point light (a delta light) of 0.5 W/sr under the ceiling."""
+    b = Builder()
+    cornell_walls(b)
+    b.point_light("point", (0.0, 0.45, 0.0), (1.0, 0.85, 0.6), 0.5)
+    b.write("point-box")
+
+
+def light_on_wall():
+    """A Cornell box whose light, 1 mm under the ceiling, touches the red wall along an edge:
+    connections meet in the corner (G -> infinity), the hard case for stability."""
+    b = Builder()
+    cornell_walls(b)
+    ceiling_light(b, -W / 2, -W / 2 + 0.12, -0.06, 0.06, H - 0.001, (12.0, 12.0, 12.0))
+    b.write("light-on-wall")
+
+
+def door_ajar():
+    """Veach's door-ajar case: the camera's room is lit only through a door opened 12 degrees;
+    the light is on the ceiling of the neighbouring room. Next-event estimation from the camera
+    side mostly hits the wall; light subpaths find the gap."""
+    b = Builder()
+    white = b.material("white", (0.75, 0.75, 0.75))
+    wood = b.material("door", (0.55, 0.4, 0.25))
+    x0, x1, y1, z0, z1 = -3.0, 2.0, 2.5, -2.0, 2.0
+    xw = 0.0  # dividing wall; the lit room is x > 0
+    b.mesh("floor", [[(x0, 0, z0), (x0, 0, z1), (x1, 0, z1), (x1, 0, z0)]], white)
+    b.mesh("ceiling", [[(x0, y1, z0), (x1, y1, z0), (x1, y1, z1), (x0, y1, z1)]], white)
+    b.mesh("walls", [
+        [(x0, 0, z0), (x1, 0, z0), (x1, y1, z0), (x0, y1, z0)],
+        [(x0, 0, z1), (x0, y1, z1), (x1, y1, z1), (x1, 0, z1)],
+        [(x0, 0, z0), (x0, y1, z0), (x0, y1, z1), (x0, 0, z1)],
+        [(x1, 0, z0), (x1, 0, z1), (x1, y1, z1), (x1, y1, z0)],
+    ], white)
+    dz0, dz1, dy = -0.45, 0.45, 2.0  # doorway
+    b.mesh("dividing_wall", [
+        [(xw, 0, z0), (xw, y1, z0), (xw, y1, dz0), (xw, 0, dz0)],
+        [(xw, 0, dz1), (xw, y1, dz1), (xw, y1, z1), (xw, 0, z1)],
+        [(xw, dy, dz0), (xw, y1, dz0), (xw, y1, dz1), (xw, dy, dz1)],
+    ], white)
+    a = math.radians(12.0)
+    width = dz1 - dz0
+    tip = (xw + width * math.sin(a), dz1 - width * math.cos(a))  # hinged at z = dz1, opening into x > 0
+    b.mesh("door", [[(xw, 0, dz1), (xw, dy, dz1), (tip[0], dy, tip[1]), (tip[0], 0, tip[1])]], wood)
+    ceiling_light(b, 1.0, 1.6, -0.3, 0.3, y1 - 0.001, (40.0, 36.0, 30.0))
+    b.camera("camera", (-2.7, 1.3, 1.7), (0.0, 0.9, -0.3), 60.0)
+    b.write("door-ajar")
+
+
+SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

@@ -20,3 +20,39 @@ fn camera_ray(raster: vec2f, u_lens: vec2f) -> CameraRay {
     }
     return CameraRay(globals.cam_pos, normalize(d));
 }
+
+// Importance side of the pinhole camera (for light tracing and BDPT). With the image plane at
+// distance 1, a direction w with cos θ = w·forward > 0 lands at raster position r(w); the
+// camera ray pdf per pixel sample is 1 / (pixel_area · cos³θ) w.r.t. solid angle, and
+// We = 1 / (pixel_area · cos⁴θ) per pixel (box filter): pbrt-v4 PerspectiveCamera::We.
+struct CameraHit {
+    raster: vec2f,
+    cos_theta: f32,
+    ok: bool,
+}
+
+fn camera_project(w: vec3f) -> CameraHit {
+    var h = CameraHit(vec2f(0.0), 0.0, false);
+    let c = dot(w, globals.cam_forward);
+    if !(c > 0.0) {
+        return h;
+    }
+    let d = w / c;
+    let x = dot(d, globals.cam_right) / globals.tan_half_x;
+    let y = dot(d, globals.cam_up) / globals.tan_half_y;
+    h.raster = vec2f(0.5 * (x + 1.0) * f32(globals.width), 0.5 * (1.0 - y) * f32(globals.height));
+    h.cos_theta = c;
+    h.ok = h.raster.x >= 0.0 && h.raster.y >= 0.0 && h.raster.x < f32(globals.width) && h.raster.y < f32(globals.height);
+    return h;
+}
+
+fn raster_to_pixel(r: vec2f) -> u32 {
+    let x = min(u32(r.x), globals.width - 1u);
+    let y = min(u32(r.y), globals.height - 1u);
+    return y * globals.width + x;
+}
+
+// Solid-angle pdf of the camera ray through direction cos θ (per pixel sample).
+fn camera_pdf_w(cos_theta: f32) -> f32 {
+    return 1.0 / (globals.pixel_area * cos_theta * cos_theta * cos_theta);
+}

@@ -11,6 +11,12 @@ struct LightSample {
     li: vec3f,      // Le (area) or I / r² (point): radiance-equivalent arriving at the reference point
     pdf: f32,       // solid-angle pdf w.r.t. the reference point, selection included; for delta lights the pmf
     is_delta: bool,
+    // For BDPT's weights (SmallVCM's Illuminate outputs, without the pmf): the solid-angle pdf of
+    // this sample (r² for a point light), the emission pdf toward the reference point
+    // (position × direction), and the cosine at the light.
+    direct_pdf_w: f32,
+    emit_pdf_w: f32,
+    cos_l: f32,
 }
 
 // Le of an emitter seen from direction w (pointing away from the surface): front face only
@@ -23,7 +29,7 @@ fn area_le(light: Light, ng: vec3f, w: vec3f) -> vec3f {
 }
 
 fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
-    var s = LightSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, false);
+    var s = LightSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, false, 0.0, 0.0, 0.0);
     if globals.light_count == 0u {
         return s;
     }
@@ -36,6 +42,9 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
             s.li = light.emission / r2;
             s.pdf = light.pmf;
             s.is_delta = true;
+            s.direct_pdf_w = r2;
+            s.emit_pdf_w = 1.0 / (4.0 * PI);
+            s.cos_l = 1.0;
         }
         return s;
     }
@@ -58,6 +67,10 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
             if !(s.pdf < F32_MAX) {
                 s.pdf = 0.0;
             }
+            s.direct_pdf_w = r2 / (cos_l * light.area);
+            s.cos_l = cos_l;
+            let c = dot(s.n, -d) / sqrt(r2);
+            s.emit_pdf_w = select(max(c, 0.0), 0.5 * abs(c), light.double_sided != 0u) * INV_PI / light.area;
         }
     }
     return s;
@@ -73,4 +86,85 @@ fn pdf_li_area(id: u32, ref_p: vec3f, p_l: vec3f, n_l: vec3f) -> f32 {
         return 0.0;
     }
     return light.pmf * r2 / (cos_l * light.area);
+}
+
+// Emission sampling for light subpaths (pbrt's sample_le): a light ∝ power, a point on it
+// (uniform in area) and a direction (cosine-weighted about the emitting face; a double-sided
+// emitter picks a face with probability 1/2; point lights emit uniformly over the sphere).
+struct EmissionSample {
+    p: vec3f,
+    n: vec3f,          // emitting face's normal (0 for point lights)
+    p_err: vec3f,
+    dir: vec3f,
+    le: vec3f,         // Le (area) or I (point)
+    pdf_pos: f32,      // pmf · area pdf of the point (SmallVCM's directPdfA; pmf for a point light)
+    pdf_emit: f32,     // pmf · pdf_pos · pdf_dir (SmallVCM's emissionPdfW)
+    cos_l: f32,
+    is_delta: bool,
+    double_sided: bool,
+    ok: bool,
+}
+
+fn sample_le(u_sel: f32, u_pos: vec2f, u_dir: vec2f) -> EmissionSample {
+    var e = EmissionSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, 0.0, 0.0, false, false, false);
+    if globals.light_count == 0u {
+        return e;
+    }
+    let light = lights[sample_alias(u_sel, globals.light_count)];
+    if HAS_POINT_LIGHTS && light.kind == LIGHT_POINT {
+        let z = 1.0 - 2.0 * u_dir.x;
+        let r = sqrt(max(0.0, 1.0 - z * z));
+        let phi = 2.0 * PI * u_dir.y;
+        e.p = light.position;
+        e.dir = vec3f(r * cos(phi), r * sin(phi), z);
+        e.le = light.emission;
+        e.pdf_pos = light.pmf;
+        e.pdf_emit = light.pmf / (4.0 * PI);
+        e.cos_l = 1.0;
+        e.is_delta = true;
+        e.ok = light.pmf > 0.0;
+        return e;
+    }
+    if HAS_AREA_LIGHTS && light.kind == LIGHT_AREA {
+        let p0 = tri_vertex(light.tri, 0u);
+        let p1 = tri_vertex(light.tri, 1u);
+        let p2 = tri_vertex(light.tri, 2u);
+        let b = sample_uniform_triangle(u_pos);
+        let b0 = 1.0 - b.x - b.y;
+        e.p = b0 * p0 + b.x * p1 + b.y * p2;
+        e.p_err = gamma(6.0) * (abs(b0 * p0) + abs(b.x * p1) + abs(b.y * p2));
+        var n = normalize(cross(p1 - p0, p2 - p0));
+        var ud = u_dir;
+        var face_pdf = 1.0;
+        e.double_sided = light.double_sided != 0u;
+        if e.double_sided {
+            face_pdf = 0.5;
+            if ud.x < 0.5 {
+                ud.x = 2.0 * ud.x;
+            } else {
+                ud.x = 2.0 * ud.x - 1.0;
+                n = -n;
+            }
+        }
+        let local = sample_cosine_hemisphere(ud);
+        e.n = n;
+        e.dir = normalize(basis(n) * local);
+        e.cos_l = dot(n, e.dir);
+        e.le = light.emission;
+        e.pdf_pos = light.pmf / light.area;
+        e.pdf_emit = e.pdf_pos * face_pdf * e.cos_l * INV_PI;
+        e.ok = e.cos_l > 0.0 && e.pdf_emit > 0.0 && light.area > 0.0;
+    }
+    return e;
+}
+
+// Directional pdf (solid angle, no pmf, no position pdf) of area light `id` emitting along w
+// from a point with geometric normal n_l.
+fn pdf_le_dir_area(id: u32, n_l: vec3f, w: vec3f) -> f32 {
+    let light = lights[id];
+    let c = dot(n_l, w);
+    if light.double_sided != 0u {
+        return 0.5 * abs(c) * INV_PI;
+    }
+    return max(c, 0.0) * INV_PI;
 }

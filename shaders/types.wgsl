@@ -55,6 +55,14 @@ struct Globals {
     rr_depth: u32,
     seed: u32,
     tri_count: u32,
+    // Light subpaths per pass (one per pixel): N_L of SmallVCM's camera dVCM and t = 1 splats.
+    light_paths: f32,
+    // Pixel area on the image plane at distance 1: the camera pdf is 1 / (pixel_area · cos³θ).
+    pixel_area: f32,
+    // Light vertices stored per light subpath (BDPT).
+    max_light_vertices: u32,
+    // Strategy images are kept for s + t − 2 ≤ this depth (0xffffffff: none).
+    strategy_depth: u32,
     pad0: u32,
     pad1: u32,
 }
@@ -78,6 +86,52 @@ struct PathState {
     pdf_dir: f32,
     radiance: vec3f,
     rng: u32,
+}
+
+// One subpath of light tracing / BDPT, with SmallVCM's MIS quantities (Georgiev 2012, §4-5).
+struct SubpathState {
+    origin: vec3f,
+    pixel: u32,
+    dir: vec3f,
+    // Number of segments so far (SmallVCM's mPathLength).
+    length: u32,
+    beta: vec3f,
+    dvcm: f32,
+    dvc: f32,
+    rng: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
+// A stored light subpath vertex (not the light point itself).
+struct LightVertex {
+    p: vec3f,
+    material: u32,
+    ng: vec3f,
+    length: u32,
+    ns: vec3f,
+    dvcm: f32,
+    // Direction toward the previous vertex of the light subpath.
+    wo: vec3f,
+    dvc: f32,
+    beta: vec3f,
+    // Largest component of the position's rounding error bound (for offsetting rays to it).
+    p_err: f32,
+}
+
+// A connection (shadow) ray whose unoccluded contribution is splatted into a pixel.
+struct ConnectionRay {
+    origin: vec3f,
+    t_max: f32,
+    dir: vec3f,
+    pixel: u32,
+    contrib: vec3f,
+    // s | t << 16, for the strategy images.
+    strategy: u32,
+    mis_weight: f32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 struct Hit {
@@ -112,6 +166,7 @@ const Q_COUNT: u32 = 4u;
 const S_RAYS: u32 = 0u;
 const S_SHADOW: u32 = 2u;
 const S_NONFINITE: u32 = 4u;
+const S_OVERFLOW: u32 = 6u;
 const S_COUNT: u32 = 8u;
 
 const MISS: u32 = 0xffffffffu;

@@ -2,7 +2,7 @@
 
 use crate::film::{write_image, ImageFormat};
 use crate::gpu::Gpu;
-use crate::render::{Integrator, RenderSettings, Renderer, StageTimes};
+use crate::render::{Integrator, MisHeuristic, RenderSettings, Renderer, StageTimes};
 use crate::scene::{load_gltf, Scene};
 use anyhow::{bail, Result};
 use clap::{Args, Parser, Subcommand};
@@ -54,6 +54,9 @@ pub struct SettingsArgs {
     /// Paths in flight per batch (default: the whole image, as far as the device allows).
     #[arg(long)]
     pub batch: Option<u32>,
+    /// MIS heuristic of BDPT: balance, or power (β = 2).
+    #[arg(long, value_enum, default_value_t = MisHeuristic::Balance)]
+    pub mis: MisHeuristic,
 }
 
 impl SettingsArgs {
@@ -76,6 +79,8 @@ impl SettingsArgs {
             seed: self.seed,
             camera: self.camera.clone(),
             batch_size: self.batch,
+            mis: self.mis,
+            strategy_depth: None,
         })
     }
 }
@@ -97,6 +102,12 @@ struct RenderArgs {
     /// PNG exposure in stops (PNG = clamp(2^exposure × value), sRGB-encoded).
     #[arg(long, default_value_t = 0.0)]
     exposure: f32,
+    /// Also write every (s, t) strategy's image, MIS-weighted and unweighted, into DIR (lt, bdpt).
+    #[arg(long, value_name = "DIR")]
+    strategies: Option<PathBuf>,
+    /// Path depth (s + t − 2) up to which --strategies writes images.
+    #[arg(long, default_value_t = 3)]
+    strategies_depth: u32,
 }
 
 #[derive(Args)]
@@ -182,7 +193,19 @@ fn render(a: RenderArgs) -> Result<()> {
     if a.spp == Some(0) {
         bail!("--spp must be at least 1");
     }
-    let settings = a.settings.settings()?;
+    let mut settings = a.settings.settings()?;
+    if let Some(dir) = &a.strategies {
+        if settings.integrator == Integrator::Pt {
+            bail!("--strategies needs --integrator lt or bdpt (path tracing has one strategy per depth)");
+        }
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", dir.display()))?;
+        }
+        if a.strategies_depth > 8 {
+            bail!("--strategies-depth {} is over the limit of 8", a.strategies_depth);
+        }
+        settings.strategy_depth = Some(a.strategies_depth);
+    }
     let scene = load_scene(&a.scene)?;
     let gpu = Gpu::new()?;
     let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
@@ -219,7 +242,17 @@ fn render(a: RenderArgs) -> Result<()> {
     let secs = start.elapsed().as_secs_f64();
     let film = r.film()?;
     let stats = r.stats()?;
+    if stats.overflows > 0 {
+        bail!("{} splat sums or connection queues overflowed: the image would be wrong, so none was written", stats.overflows);
+    }
     write_image(&a.output, film.width, film.height, &film.mean(), a.exposure)?;
+    if let Some(dir) = &a.strategies {
+        for ((s, t), weighted, unweighted) in r.strategy_images()? {
+            write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted, 0.0)?;
+            write_image(&dir.join(format!("s{s}_t{t}_unweighted.exr")), film.width, film.height, &unweighted, 0.0)?;
+        }
+        eprintln!("strategy images (s + t − 2 ≤ {}) written to {}", a.strategies_depth, dir.display());
+    }
     eprintln!(
         "rendered {} ({}×{}, {} spp, {}) in {:.2} s: {} samples/s, {} rays/s on {}",
         a.output.display(),

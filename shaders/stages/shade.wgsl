@@ -48,7 +48,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);
-            let f = bsdf_eval(m, wo, wi, si.ng, si.ns);
+            let f = bsdf_eval(m, wo, wi, si.ng, si.ns, false);
             if any(f > vec3f(0.0)) {
                 var w = 1.0;
                 if !ls.is_delta {
@@ -70,7 +70,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     }
 
     // BSDF sampling continues the path.
-    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng));
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng), false);
     path.rng = rng;
     if !bs.ok {
         paths[p] = path;

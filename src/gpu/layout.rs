@@ -55,6 +55,10 @@ pub struct Globals {
     pub rr_depth: u32,
     pub seed: u32,
     pub tri_count: u32,
+    pub light_paths: f32,
+    pub pixel_area: f32,
+    pub max_light_vertices: u32,
+    pub strategy_depth: u32,
     pub pad0: u32,
     pub pad1: u32,
 }
@@ -79,6 +83,51 @@ pub struct PathState {
     pub pdf_dir: f32,
     pub radiance: [f32; 3],
     pub rng: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct SubpathState {
+    pub origin: [f32; 3],
+    pub pixel: u32,
+    pub dir: [f32; 3],
+    pub length: u32,
+    pub beta: [f32; 3],
+    pub dvcm: f32,
+    pub dvc: f32,
+    pub rng: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct LightVertex {
+    pub p: [f32; 3],
+    pub material: u32,
+    pub ng: [f32; 3],
+    pub length: u32,
+    pub ns: [f32; 3],
+    pub dvcm: f32,
+    pub wo: [f32; 3],
+    pub dvc: f32,
+    pub beta: [f32; 3],
+    pub p_err: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ConnectionRay {
+    pub origin: [f32; 3],
+    pub t_max: f32,
+    pub dir: [f32; 3],
+    pub pixel: u32,
+    pub contrib: [f32; 3],
+    pub strategy: u32,
+    pub mis_weight: f32,
+    pub pad0: u32,
+    pub pad1: u32,
+    pub pad2: u32,
 }
 
 #[repr(C)]
@@ -126,6 +175,7 @@ pub const S_COUNT: usize = 8;
 pub const S_RAYS: usize = 0;
 pub const S_SHADOW: usize = 2;
 pub const S_NONFINITE: usize = 4;
+pub const S_OVERFLOW: usize = 6;
 
 /// (WGSL name, size, [(field, offset)]) of every shared struct, for the layout test.
 pub type LayoutEntry = (&'static str, usize, Vec<(&'static str, usize)>);
@@ -147,12 +197,20 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
             "Globals",
             [
                 cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, background,
-                light_count, width, height, max_depth, rr_depth, seed, tri_count, pad0, pad1
+                light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
+                max_light_vertices, strategy_depth, pad0, pad1
             ]
         ),
         layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, pad]),
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
+        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, pad0, pad1]),
+        layout_of!(LightVertex, "LightVertex", [p, material, ng, length, ns, dvcm, wo, dvc, beta, p_err]),
+        layout_of!(
+            ConnectionRay,
+            "ConnectionRay",
+            [origin, t_max, dir, pixel, contrib, strategy, mis_weight, pad0, pad1, pad2]
+        ),
         layout_of!(ShadowRay, "ShadowRay", [origin, t_max, dir, path, contrib, pad]),
         layout_of!(FilmPixel, "FilmPixel", [sum, sum_sq]),
         layout_of!(TestRay, "TestRay", [o, t_max, d, any_hit]),

@@ -16,14 +16,51 @@ use std::fmt;
 pub enum Integrator {
     /// Path tracing from the camera (radiance), next-event estimation with MIS.
     Pt,
+    /// Light tracing from the lights (importance): every vertex splatted to the camera.
+    Lt,
+    /// Bidirectional path tracing: every (s, t) strategy, combined by MIS.
+    Bdpt,
 }
 
 impl fmt::Display for Integrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
             Integrator::Pt => "pt",
+            Integrator::Lt => "lt",
+            Integrator::Bdpt => "bdpt",
         })
     }
+}
+
+/// The MIS heuristic of BDPT (Veach's balance heuristic, or the power heuristic with β = 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MisHeuristic {
+    Balance,
+    Power,
+}
+
+impl fmt::Display for MisHeuristic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            MisHeuristic::Balance => "balance",
+            MisHeuristic::Power => "power",
+        })
+    }
+}
+
+/// Number of (s, t) strategies with s + t − 2 ≤ depth (s = 0 … d + 1 at each depth d).
+pub fn strategy_count(depth: u32) -> u32 {
+    (0..=depth).map(|d| d + 2).sum()
+}
+
+/// (s, t) of strategy image `k` (the inverse of `strategy_index` in shaders/splat.wgsl).
+pub fn strategy_of(k: u32) -> (u32, u32) {
+    let mut d = 0;
+    while (d + 1) * (d + 4) / 2 <= k {
+        d += 1;
+    }
+    let s = k - d * (d + 3) / 2;
+    (s, d + 2 - s)
 }
 
 #[derive(Clone, Debug)]
@@ -39,6 +76,9 @@ pub struct RenderSettings {
     pub camera: Option<String>,
     /// Paths in flight per batch; `None` sizes it to the image and the device.
     pub batch_size: Option<u32>,
+    pub mis: MisHeuristic,
+    /// Keep the image of every (s, t) strategy with s + t − 2 ≤ this depth (LT and BDPT).
+    pub strategy_depth: Option<u32>,
 }
 
 impl Default for RenderSettings {
@@ -52,6 +92,8 @@ impl Default for RenderSettings {
             seed: 0,
             camera: None,
             batch_size: None,
+            mis: MisHeuristic::Balance,
+            strategy_depth: None,
         }
     }
 }
@@ -62,4 +104,6 @@ pub struct Stats {
     pub rays: u64,
     pub shadow_rays: u64,
     pub nonfinite_samples: u64,
+    /// Splat sums or queues that would have overflowed (the image is then refused).
+    pub overflows: u64,
 }

@@ -1,28 +1,45 @@
-//! The wavefront path tracer: a batch of paths in a state buffer, advanced bounce by bounce
-//! through stages that each run only on the paths queued for them (indirect dispatch):
+//! The wavefront integrators: a batch of paths in a state buffer, advanced bounce by bounce
+//! through stages that each run only on the paths queued for them (indirect dispatch).
 //!
-//!   generate → { intersect → shade → advance → shadow } × (max_depth + 1) → accumulate
+//!   pt:   generate → { intersect → shade → advance → shadow } × (D + 1) → accumulate
+//!   lt:   generate_light → { intersect → shade_light → advance → connect } × (D + 1) → splat
+//!   bdpt: generate_light → { intersect → shade_light → advance → connect } × (D + 1)
+//!         → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
 //!
-//! Each stage is one Rust call and one WGSL entry point of the same name.
+//! (`splat` runs once per pass, after all batches.) Each stage is one Rust call and one WGSL
+//! entry point of the same name.
 
 use super::profiler::{Profiler, StageTimes};
 use super::scene_gpu::{bind_all, storage_layout, SceneGpu};
-use super::{RenderSettings, Stats};
+use super::{strategy_count, strategy_of, Integrator, MisHeuristic, RenderSettings, Stats};
 use crate::film::Film;
-use crate::gpu::layout::{self, BatchParams, FilmPixel, Globals, Hit, PathState, ShadowRay, WORKGROUP};
+use crate::gpu::layout::{self, BatchParams, ConnectionRay, FilmPixel, Globals, Hit, LightVertex, PathState, ShadowRay, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
 use crate::scene::{Camera, Scene};
 use anyhow::{bail, Context, Result};
+use glam::Vec3;
+use std::collections::HashMap;
 
 const PARAM_SLOTS: u32 = 64;
+/// Fixed-point scale of the splat counters (shaders/splat.wgsl).
+const SPLAT_SCALE: f64 = 16777216.0;
 
-struct Pipelines {
-    generate: wgpu::ComputePipeline,
-    intersect: wgpu::ComputePipeline,
-    shade: wgpu::ComputePipeline,
-    advance: wgpu::ComputePipeline,
-    shadow: wgpu::ComputePipeline,
-    accumulate: wgpu::ComputePipeline,
+/// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
+fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
+    match integrator {
+        Integrator::Pt => &[("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
+        Integrator::Lt => &[("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
+        Integrator::Bdpt => &[
+            ("generate_light", true),
+            ("intersect", false),
+            ("shade_light", false),
+            ("advance", true),
+            ("connect", false),
+            ("generate_camera", true),
+            ("shade_camera", false),
+            ("splat", false),
+        ],
+    }
 }
 
 pub struct Renderer {
@@ -32,7 +49,7 @@ pub struct Renderer {
     pub settings: RenderSettings,
     pub camera: Camera,
     pub batch_size: u32,
-    pipelines: Pipelines,
+    pipelines: HashMap<&'static str, (wgpu::ComputePipeline, bool)>,
     wave_groups: [wgpu::BindGroup; 2],
     batch_group: wgpu::BindGroup,
     control_group: wgpu::BindGroup,
@@ -41,6 +58,8 @@ pub struct Renderer {
     film: wgpu::Buffer,
     stats: wgpu::Buffer,
     args: wgpu::Buffer,
+    strategies: wgpu::Buffer,
+    strategy_images: u32,
     /// Samples per pixel accumulated so far.
     pub samples: u32,
     profiler: Option<Profiler>,
@@ -78,11 +97,32 @@ impl Renderer {
                 max_binding >> 20
             );
         }
+        let integrator = settings.integrator;
+        let bidirectional = integrator != Integrator::Pt;
+        if bidirectional && !camera.is_pinhole() {
+            bail!("--integrator {integrator}: the thin-lens camera is supported by pt only (its importance is not implemented yet)");
+        }
+        // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
+        // m ≥ 1 with k + m ≤ D.
+        let max_lv = if integrator == Integrator::Bdpt { settings.max_depth.saturating_sub(1).max(1) } else { 1 };
+        // Connection rays per path in one queue: one (t = 1, or NEE) plus one per light vertex;
+        // light tracing's first queue also holds generate_light's s = 1, t = 1 rays.
+        let rays_per_path = match integrator {
+            Integrator::Pt => 1,
+            Integrator::Lt => 2,
+            Integrator::Bdpt => 1 + max_lv as u64,
+        };
+        let shadow_size = if bidirectional { std::mem::size_of::<ConnectionRay>() } else { std::mem::size_of::<ShadowRay>() } as u64;
         // Batch: the whole image if it fits the device, else chunks of it.
         let per_path = std::mem::size_of::<PathState>() as u64;
-        let device_cap = (max_binding / per_path)
+        let lv_size = std::mem::size_of::<LightVertex>() as u64;
+        let mut device_cap = (max_binding / per_path)
+            .min(max_binding / (shadow_size * rays_per_path))
             .min(gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP as u64)
             .min(1 << 21);
+        if integrator == Integrator::Bdpt {
+            device_cap = device_cap.min(max_binding / (lv_size * max_lv as u64));
+        }
         let batch_size = settings.batch_size.map(|b| b as u64).unwrap_or(pixels).clamp(1, pixels).min(device_cap) as u32;
         let b = batch_size as u64;
         let none = wgpu::BufferUsages::empty();
@@ -90,13 +130,34 @@ impl Renderer {
         let hits = rw_buffer(&device, "hits", b * std::mem::size_of::<Hit>() as u64, none);
         let queue_a = rw_buffer(&device, "ray queue A", b * 4, none);
         let queue_b = rw_buffer(&device, "ray queue B", b * 4, none);
-        let shadow = rw_buffer(&device, "shadow rays", b * std::mem::size_of::<ShadowRay>() as u64, none);
+        let shadow = rw_buffer(&device, "shadow rays", b * rays_per_path * shadow_size, none);
         let counters = rw_buffer(&device, "queue counters", layout::Q_COUNT as u64 * 4, none);
         let film = rw_buffer(&device, "film", film_bytes, none);
         let stats = rw_buffer(&device, "stats", layout::S_COUNT as u64 * 4, none);
         let args = rw_buffer(&device, "dispatch args", 8 * 4, wgpu::BufferUsages::INDIRECT);
+        let lv_count = if integrator == Integrator::Bdpt { b * max_lv as u64 } else { 1 };
+        let light_vertices = rw_buffer(&device, "light vertices", lv_count * lv_size, none);
+        let vertex_count = rw_buffer(&device, "light vertex counts", b * 4, none);
+        let splat_buf = rw_buffer(&device, "splat", if bidirectional { pixels * 24 } else { 16 }, none);
+        let strategy_depth = settings.strategy_depth.filter(|_| bidirectional);
+        let strategy_images = strategy_depth.map(strategy_count).unwrap_or(0);
+        let strategy_bytes = strategy_images as u64 * 2 * pixels * 24;
+        if strategy_bytes > max_binding {
+            bail!(
+                "strategy images up to depth {} need {} MiB, over this device's storage binding limit of {} MiB: lower the depth or the resolution",
+                strategy_depth.unwrap_or(0),
+                strategy_bytes >> 20,
+                max_binding >> 20
+            );
+        }
+        let strategies = rw_buffer(&device, "strategy images", strategy_bytes, none);
+        for (what, bytes) in [("light vertices", lv_count * lv_size), ("connection rays", b * rays_per_path * shadow_size)] {
+            if bytes > max_binding {
+                bail!("{what} need {} MiB per batch, over this device's storage binding limit of {} MiB", bytes >> 20, max_binding >> 20);
+            }
+        }
 
-        let wave_layout = storage_layout(&device, "wavefront", 8, false);
+        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 12 } else { 8 }, false);
         let control_layout = storage_layout(&device, "control", 1, false);
         let batch_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("batch"),
@@ -112,7 +173,11 @@ impl Renderer {
             }],
         });
         let wave = |qa: &wgpu::Buffer, qb: &wgpu::Buffer| {
-            bind_all(&device, "wavefront", &wave_layout, &[&paths, &hits, qa, qb, &shadow, &counters, &film, &stats])
+            let mut all = vec![&paths, &hits, qa, qb, &shadow, &counters, &film, &stats];
+            if bidirectional {
+                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies]);
+            }
+            bind_all(&device, "wavefront", &wave_layout, &all)
         };
         // Ping-pong: bounce k reads the queue bounce k−1 wrote.
         let wave_groups = [wave(&queue_a, &queue_b), wave(&queue_b, &queue_a)];
@@ -147,15 +212,20 @@ impl Renderer {
             bind_group_layouts: &[Some(&scene.layout), Some(&wave_layout), Some(&batch_layout)],
             immediate_size: 0,
         });
-        let overrides = scene.overrides();
+        let mut overrides = scene.overrides();
+        overrides.push(("MIS_POWER", if settings.mis == MisHeuristic::Power { 1.0 } else { 0.0 }));
+        overrides.push(("BDPT", if integrator == Integrator::Bdpt { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
-            let mut mods = vec!["types", "bindings_scene", "bindings_wavefront"];
+            let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
             if control {
                 mods.push("bindings_control");
             }
             mods.extend(&feature_modules);
             mods.extend(["rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "bsdf"]);
+            if bidirectional {
+                mods.extend(["mis", "splat", "connection"]);
+            }
             let path = format!("stages/{name}");
             mods.push(&path);
             let src = shader::compose(&mods);
@@ -172,14 +242,11 @@ impl Renderer {
                 })
             })
         };
-        let pipelines = Pipelines {
-            generate: stage("generate", &with_control, true)?,
-            intersect: stage("intersect", &plain, false)?,
-            shade: stage("shade", &plain, false)?,
-            advance: stage("advance", &with_control, true)?,
-            shadow: stage("shadow", &plain, false)?,
-            accumulate: stage("accumulate", &plain, false)?,
-        };
+        let mut pipelines = HashMap::new();
+        for &(name, control) in stage_list(integrator) {
+            let p = stage(name, if control { &with_control } else { &plain }, control)?;
+            pipelines.insert(name, (p, control));
+        }
 
         let fov_t = (0.5 * camera.yfov).tan();
         let globals = Globals {
@@ -199,6 +266,10 @@ impl Renderer {
             rr_depth: settings.rr_depth,
             seed: settings.seed,
             tri_count: scene.tri_count,
+            light_paths: pixels as f32,
+            pixel_area: 4.0 * fov_t * fov_t * (w as f32 / h as f32) / pixels as f32,
+            max_light_vertices: max_lv,
+            strategy_depth: strategy_depth.unwrap_or(u32::MAX),
             ..Default::default()
         };
         let mut r = Renderer {
@@ -217,6 +288,8 @@ impl Renderer {
             film,
             stats,
             args,
+            strategies,
+            strategy_images,
             samples: 0,
             profiler: None,
         };
@@ -259,21 +332,13 @@ impl Renderer {
             }),
             _ => None,
         };
-        let pipeline = match name {
-            "generate" => &self.pipelines.generate,
-            "intersect" => &self.pipelines.intersect,
-            "shade" => &self.pipelines.shade,
-            "advance" => &self.pipelines.advance,
-            "shadow" => &self.pipelines.shadow,
-            "accumulate" => &self.pipelines.accumulate,
-            _ => unreachable!("unknown stage {name}"),
-        };
+        let (pipeline, control) = self.pipelines.get(name).unwrap_or_else(|| panic!("stage {name} is not built for this integrator"));
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(name), timestamp_writes });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.scene.bind_group, &[]);
         pass.set_bind_group(1, &self.wave_groups[parity], &[]);
         pass.set_bind_group(2, &self.batch_group, &[params_offset]);
-        if matches!(name, "generate" | "advance") {
+        if *control {
             pass.set_bind_group(3, &self.control_group, &[]);
         }
         match dispatch {
@@ -285,15 +350,30 @@ impl Renderer {
     /// Encodes one batch: a sample for pixels batch_start .. batch_start + batch_size.
     fn encode_batch(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32, size: u32) {
         let groups = size.div_ceil(WORKGROUP);
-        self.stage(enc, "generate", 0, params_offset, Dispatch::Direct(groups));
+        match self.settings.integrator {
+            Integrator::Pt => {
+                self.subpaths(enc, params_offset, groups, "generate", "shade", "shadow");
+                self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
+            }
+            Integrator::Lt => self.subpaths(enc, params_offset, groups, "generate_light", "shade_light", "connect"),
+            Integrator::Bdpt => {
+                self.subpaths(enc, params_offset, groups, "generate_light", "shade_light", "connect");
+                self.subpaths(enc, params_offset, groups, "generate_camera", "shade_camera", "connect");
+            }
+        }
+    }
+
+    /// One subpath per slot, traced bounce by bounce: generate, then (intersect, shade, advance,
+    /// trace the shade's shadow/connection rays) until the depth bound.
+    fn subpaths(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32, groups: u32, generate: &'static str, shade: &'static str, shadow: &'static str) {
+        self.stage(enc, generate, 0, params_offset, Dispatch::Direct(groups));
         for bounce in 0..=self.settings.max_depth as usize {
             let parity = bounce % 2;
             self.stage(enc, "intersect", parity, params_offset, Dispatch::Indirect(0));
-            self.stage(enc, "shade", parity, params_offset, Dispatch::Indirect(0));
+            self.stage(enc, shade, parity, params_offset, Dispatch::Indirect(0));
             self.stage(enc, "advance", parity, params_offset, Dispatch::Direct(1));
-            self.stage(enc, "shadow", parity, params_offset, Dispatch::Indirect(12));
+            self.stage(enc, shadow, parity, params_offset, Dispatch::Indirect(12));
         }
-        self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
     }
 
     /// Renders `count` more samples per pixel and submits them (does not wait).
@@ -313,6 +393,9 @@ impl Renderer {
                     self.submit(enc, &mut pending);
                     enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") });
                 }
+            }
+            if self.settings.integrator != Integrator::Pt {
+                self.stage(&mut enc, "splat", 0, 0, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
             }
             self.samples += 1;
         }
@@ -354,7 +437,33 @@ impl Renderer {
     pub fn stats(&self) -> Result<Stats> {
         let s: Vec<u32> = readback::read(&self.device, &self.queue, &self.stats, layout::S_COUNT)?;
         let wide = |i: usize| s[i] as u64 | (s[i + 1] as u64) << 32;
-        Ok(Stats { rays: wide(layout::S_RAYS), shadow_rays: wide(layout::S_SHADOW), nonfinite_samples: wide(layout::S_NONFINITE) })
+        Ok(Stats {
+            rays: wide(layout::S_RAYS),
+            shadow_rays: wide(layout::S_SHADOW),
+            nonfinite_samples: s[layout::S_NONFINITE] as u64,
+            overflows: s[layout::S_OVERFLOW] as u64,
+        })
+    }
+
+    /// The image of every (s, t) strategy kept (`strategy_depth`): ((s, t), weighted, unweighted),
+    /// each the strategy's estimate of the pixel measurement over the samples so far.
+    pub fn strategy_images(&self) -> Result<Vec<((u32, u32), Vec<Vec3>, Vec<Vec3>)>> {
+        if self.strategy_images == 0 {
+            return Ok(Vec::new());
+        }
+        let n = self.pixels() as usize;
+        let raw: Vec<u32> = readback::read(&self.device, &self.queue, &self.strategies, self.strategy_images as usize * 2 * n * 6)?;
+        let spp = self.samples.max(1) as f64;
+        let image = |k: usize| -> Vec<Vec3> {
+            (0..n)
+                .map(|p| {
+                    let base = 6 * (k * n + p);
+                    let ch = |c: usize| ((raw[base + 2 * c] as f64 + raw[base + 2 * c + 1] as f64 * 4294967296.0) / SPLAT_SCALE / spp) as f32;
+                    Vec3::new(ch(0), ch(1), ch(2))
+                })
+                .collect()
+        };
+        Ok((0..self.strategy_images).map(|k| (strategy_of(k), image(2 * k as usize), image(2 * k as usize + 1))).collect())
     }
 
     /// Restarts accumulation (film and counters cleared).
@@ -362,6 +471,7 @@ impl Renderer {
         let mut enc = self.device.create_command_encoder(&Default::default());
         enc.clear_buffer(&self.film, 0, None);
         enc.clear_buffer(&self.stats, 0, None);
+        enc.clear_buffer(&self.strategies, 0, None);
         self.queue.submit([enc.finish()]);
         self.samples = 0;
     }

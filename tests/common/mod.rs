@@ -70,3 +70,48 @@ pub fn mean_and_sigma(film: &Film, c: usize, select: impl Fn(u32, u32) -> bool) 
     let var = ((sum_sq / count - mean * mean) * count / (count - 1.0)).max(0.0);
     (mean, (var / count).sqrt())
 }
+
+pub fn load(rel: &str) -> Scene {
+    duality::scene::load_gltf(&repo_path(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// Per-block two-sample z-tests between two independent renders of the same measurement, each
+/// block's variance from the per-pixel sample variances; plus a whole-image test per channel.
+/// Bonferroni: `tests` is how many comparisons the caller makes in all, at family-wise α = 1e-3.
+/// Returns a description of the worst block for the failure message.
+pub fn assert_same_measurement(a: &Film, b: &Film, block: u32, tests: f64, what: &str) {
+    let z_crit = normal_quantile(1e-3 / tests);
+    let stats = |f: &Film, x0: u32, y0: u32, w: u32, h: u32, c: usize| -> (f64, f64) {
+        let var = f.sample_variance();
+        let mean = f.mean();
+        let (mut m, mut v, mut n) = (0.0, 0.0, 0.0);
+        for y in y0..(y0 + h).min(f.height) {
+            for x in x0..(x0 + w).min(f.width) {
+                let i = (y * f.width + x) as usize;
+                m += mean[i][c] as f64;
+                v += var[i][c] as f64 / f.spp as f64;
+                n += 1.0;
+            }
+        }
+        (m / n, v / (n * n))
+    };
+    let mut worst = (0.0f64, String::new());
+    for c in 0..3 {
+        let mut cells = vec![(0, 0, a.width, a.height)];
+        for by in (0..a.height).step_by(block as usize) {
+            for bx in (0..a.width).step_by(block as usize) {
+                cells.push((bx, by, block, block));
+            }
+        }
+        for (x, y, w, h) in cells {
+            let (ma, va) = stats(a, x, y, w, h, c);
+            let (mb, vb) = stats(b, x, y, w, h, c);
+            let sd = (va + vb).sqrt();
+            let z = if sd > 0.0 { (ma - mb) / sd } else if ma == mb { 0.0 } else { f64::INFINITY };
+            if z.abs() > worst.0 {
+                worst = (z.abs(), format!("channel {c}, block at ({x}, {y}) {w}×{h}: {ma:.5} vs {mb:.5}, z = {z:.2}"));
+            }
+        }
+    }
+    assert!(worst.0 < z_crit, "{what}: {} (bound {z_crit:.2})", worst.1);
+}

@@ -1,0 +1,68 @@
+// Splatting without float atomics (Debian's lavapipe has none): each pixel channel is a 64-bit
+// fixed-point counter (two u32, lo + carry into hi) at scale 2^SPLAT_SHIFT. Integer adds are
+// associative, so the result does not depend on scheduling: deterministic. Resolution 2⁻²⁴
+// (6·10⁻⁸ radiance), range 2³⁹ per pixel and pass; a contribution or sum beyond that is counted
+// in stats[S_OVERFLOW] and the host refuses the image, never a silent wrap.
+
+const SPLAT_SCALE: f32 = 16777216.0; // 2^24
+const TWO32: f32 = 4294967296.0;
+
+const ACC_SPLAT: u32 = 0u;
+const ACC_STRATEGY: u32 = 1u;
+
+fn acc_add(acc: u32, i: u32, v: u32) -> u32 {
+    if acc == ACC_SPLAT {
+        return atomicAdd(&splat_accum[i], v);
+    }
+    return atomicAdd(&strategy_accum[i], v);
+}
+
+fn fixed_add(acc: u32, base: u32, v: f32) {
+    if !(v > 0.0) {
+        return;
+    }
+    let x = v * SPLAT_SCALE;
+    if !(x < 0.5 * TWO32 * TWO32) {
+        atomicAdd(&stats[S_OVERFLOW], 1u);
+        return;
+    }
+    let hi = floor(x / TWO32);
+    let lo = u32(min(round(x - hi * TWO32), TWO32 - 1.0));
+    let old = acc_add(acc, base, lo);
+    var h = u32(hi);
+    if old + lo < old {
+        h += 1u; // carry
+    }
+    if h > 0u {
+        acc_add(acc, base + 1u, h);
+    }
+}
+
+fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
+    if !is_finite3(c) {
+        atomicAdd(&stats[S_NONFINITE], 1u);
+        return;
+    }
+    fixed_add(acc, 6u * slot, c.x);
+    fixed_add(acc, 6u * slot + 2u, c.y);
+    fixed_add(acc, 6u * slot + 4u, c.z);
+}
+
+// Strategy (s, t) → image index: depth d = s + t − 2 has s = 0 … d + 1.
+fn strategy_index(s: u32, t: u32) -> u32 {
+    let d = s + t - 2u;
+    return d * (d + 3u) / 2u + s;
+}
+
+// A contribution of strategy (s, t) with MIS weight w to pixel `pixel`.
+fn splat_contribution(pixel: u32, c: vec3f, s: u32, t: u32, w: f32) {
+    splat_rgb(ACC_SPLAT, pixel, c);
+    if s + t >= 2u && s + t - 2u <= globals.strategy_depth {
+        let n = globals.width * globals.height;
+        let k = strategy_index(s, t);
+        splat_rgb(ACC_STRATEGY, (2u * k) * n + pixel, c);
+        if w > 0.0 {
+            splat_rgb(ACC_STRATEGY, (2u * k + 1u) * n + pixel, c / w);
+        }
+    }
+}

@@ -1,0 +1,29 @@
+// generate_camera: BDPT's camera subpaths, one per slot, with dVCM = N_L / p_camera
+// [tech. rep. (31)-(33)]: the camera pdf is per pixel sample, N_L light subpaths per pass.
+@compute @workgroup_size(WORKGROUP)
+fn generate_camera(@builtin(global_invocation_id) gid: vec3u) {
+    let i = gid.x;
+    if i == 0u {
+        // The *_NEXT queues are empty here: every advance leaves them so (and buffers start zeroed),
+        // and other invocations of this stage may already be pushing connections into them.
+        atomicStore(&counters[Q_RAYS], batch.batch_size);
+        dispatch_args[0] = workgroups(batch.batch_size);
+        dispatch_args[1] = 1u;
+        dispatch_args[2] = 1u;
+        dispatch_args[3] = 0u;
+        dispatch_args[4] = 1u;
+        dispatch_args[5] = 1u;
+    }
+    if i >= batch.batch_size {
+        return;
+    }
+    let pixel = batch.batch_start + i;
+    var rng = rng_init(pixel, batch.sample_index, globals.seed);
+    let px = vec2f(f32(pixel % globals.width), f32(pixel / globals.width));
+    let raster = px + rng_next2(&rng);
+    let lens = rng_next2(&rng);
+    let ray = camera_ray(raster, lens);
+    let pdf_w = camera_pdf_w(dot(ray.d, globals.cam_forward));
+    paths[i] = SubpathState(ray.o, pixel, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w), 0.0, rng, 0u, 0u);
+    queue_in[i] = i;
+}

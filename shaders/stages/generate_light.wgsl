@@ -1,0 +1,73 @@
+// generate_light: one light subpath per slot (sample_le), with SmallVCM's initial MIS quantities
+// [tech. rep. (31)-(33)], delta lights [(48)-(50)]. Light tracing alone also connects the light
+// point itself to the camera (s = 1, t = 1), so that directly visible area emitters appear.
+// Point lights stay invisible to the camera, as in path tracing (and pbrt, Mitsuba).
+@compute @workgroup_size(WORKGROUP)
+fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
+    let i = gid.x;
+    if i == 0u {
+        // The *_NEXT queues are empty here: every advance leaves them so (and buffers start zeroed),
+        // and other invocations of this stage may already be pushing connections into them.
+        atomicStore(&counters[Q_RAYS], batch.batch_size);
+        dispatch_args[0] = workgroups(batch.batch_size);
+        dispatch_args[1] = 1u;
+        dispatch_args[2] = 1u;
+        dispatch_args[3] = 0u;
+        dispatch_args[4] = 1u;
+        dispatch_args[5] = 1u;
+    }
+    if i >= batch.batch_size {
+        return;
+    }
+    let pixel = batch.batch_start + i;
+    // A stream of its own, independent of the camera subpath of the same pixel and sample.
+    var rng = rng_init(pixel, batch.sample_index, globals.seed ^ 0x9e3779b9u);
+    vertex_count[i] = 0u;
+    let u_sel = rng_next(&rng);
+    let u_pos = rng_next2(&rng);
+    let u_dir = rng_next2(&rng);
+    let e = sample_le(u_sel, u_pos, u_dir);
+    var path = SubpathState(vec3f(0.0), pixel, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0u);
+    queue_in[i] = i;
+    if !e.ok {
+        paths[i] = path; // beta 0: shade_light ends it
+        return;
+    }
+    if !BDPT && !e.is_delta {
+        connect_light_point(e);
+    }
+    path.origin = offset_ray_origin(e.p, e.p_err, e.n, e.dir);
+    path.dir = e.dir;
+    path.beta = e.le * (e.cos_l / e.pdf_emit);
+    path.dvcm = mis(e.pdf_pos / e.pdf_emit);
+    path.dvc = select(mis(e.cos_l / e.pdf_emit), 0.0, e.is_delta);
+    paths[i] = path;
+}
+
+// s = 1, t = 1: Le(y → camera) · G · We / (pmf · pdf_pos), as a splat (weight 1: light tracing).
+fn connect_light_point(e: EmissionSample) {
+    let to_cam = globals.cam_pos - e.p;
+    let r2 = dot(to_cam, to_cam);
+    if !(r2 > 0.0) {
+        return;
+    }
+    let w_cam = to_cam / sqrt(r2);
+    let ch = camera_project(-w_cam);
+    if !ch.ok {
+        return;
+    }
+    if !light_face_emits(e, w_cam) {
+        return;
+    }
+    let cos_l = abs(dot(e.n, w_cam));
+    let origin = offset_ray_origin(e.p, e.p_err, e.n, w_cam);
+    let c = e.le * cos_l / (e.pdf_pos * globals.pixel_area * ch.cos_theta * ch.cos_theta * ch.cos_theta * r2 * globals.light_paths);
+    push_connection(ConnectionRay(origin, 1.0 - 1e-4, globals.cam_pos - origin, raster_to_pixel(ch.raster), c, 1u | (1u << 16u), 1.0, 0u, 0u, 0u));
+}
+
+// Whether the emitter sampled by `e` sends light along w (front face only unless double-sided).
+fn light_face_emits(e: EmissionSample, w: vec3f) -> bool {
+    // For double-sided emitters e.n is the sampled face, but either face emits: the sign of w·n
+    // only picks which; for one-sided ones e.n is the geometric normal.
+    return e.double_sided || dot(e.n, w) > 0.0;
+}

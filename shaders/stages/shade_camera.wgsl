@@ -1,0 +1,145 @@
+// shade_camera: a BDPT camera subpath vertex. Completes its MIS quantities, then every strategy
+// that ends here: s = 0 (the subpath found an emitter) [tech. rep. (42)-(43)], s = 1 (a light
+// sample) [(44)-(45)], s ≥ 2 (connections to each stored vertex of the paired light subpath)
+// [(40)-(41)]; then samples the next direction in radiance transport [(34)-(36)].
+
+override HAS_BACKGROUND: bool = false;
+
+@compute @workgroup_size(WORKGROUP)
+fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
+    let i = gid.x;
+    if i >= atomicLoad(&counters[Q_RAYS]) {
+        return;
+    }
+    let p = queue_in[i];
+    var path = paths[p];
+    let hit = hits[p];
+    let t = path.length + 1u; // camera subpath vertices including the camera
+    if hit.tri == MISS {
+        // Constant background: no light subpath starts there, so s = 0 is its only strategy.
+        if HAS_BACKGROUND && path.length - 1u <= globals.max_depth {
+            splat_contribution(path.pixel, path.beta * globals.background, 0u, t, 1.0);
+        }
+        return;
+    }
+    let si = make_interaction(hit);
+    let m = materials[si.material];
+    let wo = -path.dir;
+    let cos_in = abs(dot(si.ng, wo));
+    if !(cos_in > 0.0) {
+        return;
+    }
+    path.dvcm *= mis(hit.t * hit.t);
+    path.dvcm /= mis(cos_in);
+    path.dvc /= mis(cos_in);
+
+    // s = 0.
+    if HAS_AREA_LIGHTS && si.light != NO_LIGHT && path.length - 1u <= globals.max_depth {
+        let light = lights[si.light];
+        let le = area_le(light, si.ng, wo);
+        if any(le > vec3f(0.0)) {
+            var w = 1.0;
+            if path.length > 1u {
+                let direct_pdf_a = light.pmf / light.area;
+                let emission_pdf_w = direct_pdf_a * pdf_le_dir_area(si.light, si.ng, wo);
+                w = mis_weight(0.0, mis(direct_pdf_a) * path.dvcm + mis(emission_pdf_w) * path.dvc);
+            }
+            splat_contribution(path.pixel, path.beta * le * w, 0u, t, w);
+        }
+    }
+    if path.length > globals.max_depth {
+        return;
+    }
+    var rng = path.rng;
+
+    // s = 1.
+    let u_sel = rng_next(&rng);
+    let u_light = rng_next2(&rng);
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS) && globals.light_count > 0u {
+        let ls = sample_li(si.p, u_sel, u_light);
+        if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
+            let wi = normalize(ls.p - si.p);
+            let f = bsdf_eval(m, wo, wi, si.ng, si.ns, false);
+            if any(f > vec3f(0.0)) {
+                let bsdf_dir = bsdf_pdf(m, wo, wi, si.ng, si.ns);
+                let bsdf_rev = bsdf_pdf(m, wi, wo, si.ng, si.ns);
+                let cos_x = abs(dot(si.ng, wi));
+                var w_light = 0.0; // a delta light cannot be hit by BSDF sampling
+                if !ls.is_delta {
+                    w_light = mis(bsdf_dir / ls.pdf);
+                }
+                let w_camera = mis(ls.emit_pdf_w * cos_x / (ls.direct_pdf_w * ls.cos_l)) * (path.dvcm + path.dvc * mis(bsdf_rev));
+                let w = mis_weight(w_light, w_camera);
+                let c = path.beta * f * ls.li * (w / ls.pdf);
+                var target_p = ls.p;
+                let o = offset_ray_origin(si.p, si.p_err, si.ng, wi);
+                if !ls.is_delta {
+                    target_p = offset_ray_origin(ls.p, ls.p_err, ls.n, o - ls.p);
+                }
+                push_connection(ConnectionRay(o, 1.0 - 1e-4, target_p - o, path.pixel, c, 1u | (t << 16u), w, 0u, 0u, 0u));
+            }
+        }
+    }
+
+    // s ≥ 2: the light subpath traced for this slot.
+    let n_lv = vertex_count[p];
+    for (var j = 0u; j < n_lv; j++) {
+        let lv = light_vertices[p * globals.max_light_vertices + j];
+        if lv.length + path.length > globals.max_depth {
+            break;
+        }
+        let d = lv.p - si.p;
+        let r2 = dot(d, d);
+        if !(r2 > 0.0) {
+            continue;
+        }
+        let dir = d / sqrt(r2);
+        let f_c = bsdf_eval(m, wo, dir, si.ng, si.ns, false);
+        if !any(f_c > vec3f(0.0)) {
+            continue;
+        }
+        let ml = materials[lv.material];
+        let f_l = bsdf_eval(ml, lv.wo, -dir, lv.ng, lv.ns, true);
+        if !any(f_l > vec3f(0.0)) {
+            continue;
+        }
+        let c_dir_a = bsdf_pdf(m, wo, dir, si.ng, si.ns) * abs(dot(lv.ng, dir)) / r2;
+        let l_dir_a = bsdf_pdf(ml, lv.wo, -dir, lv.ng, lv.ns) * abs(dot(si.ng, dir)) / r2;
+        let c_rev = bsdf_pdf(m, dir, wo, si.ng, si.ns);
+        let l_rev = bsdf_pdf(ml, -dir, lv.wo, lv.ng, lv.ns);
+        let w_light = mis(c_dir_a) * (lv.dvcm + lv.dvc * mis(l_rev));
+        let w_camera = mis(l_dir_a) * (path.dvcm + path.dvc * mis(c_rev));
+        let w = mis_weight(w_light, w_camera);
+        let c = path.beta * lv.beta * f_c * f_l * (w / r2);
+        let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
+        push_connection(ConnectionRay(seg[0], 1.0 - 1e-4, seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w, 0u, 0u, 0u));
+    }
+
+    // Extend.
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng), false);
+    if !bs.ok {
+        return;
+    }
+    let pdf_rev = bsdf_pdf(m, bs.wi, wo, si.ng, si.ns);
+    let cos_out = abs(dot(si.ng, bs.wi));
+    path.dvc = mis(cos_out / bs.pdf) * (path.dvc * mis(pdf_rev) + path.dvcm);
+    path.dvcm = mis(1.0 / bs.pdf);
+    path.beta *= bs.weight;
+    if path.length >= globals.rr_depth {
+        let q = max(0.0, 1.0 - max3(path.beta));
+        if rng_next(&rng) < q {
+            return;
+        }
+        path.beta /= 1.0 - q;
+    }
+    if !(max3(path.beta) > 0.0) || !is_finite3(path.beta) {
+        return;
+    }
+    path.rng = rng;
+    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
+    path.dir = bs.wi;
+    path.length += 1u;
+    paths[p] = path;
+    let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
+    queue_out[n] = p;
+}

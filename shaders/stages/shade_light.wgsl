@@ -1,0 +1,94 @@
+// shade_light: a light subpath vertex. Completes the MIS quantities for the hit [tech. rep.
+// (31)-(33)], stores the vertex for BDPT, connects it to the camera (t = 1, a splat), and
+// samples the next direction in importance transport [(34)-(36)].
+@compute @workgroup_size(WORKGROUP)
+fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
+    let i = gid.x;
+    if i >= atomicLoad(&counters[Q_RAYS]) {
+        return;
+    }
+    let p = queue_in[i];
+    var path = paths[p];
+    let hit = hits[p];
+    if hit.tri == MISS || !(max3(path.beta) > 0.0) {
+        return;
+    }
+    let si = make_interaction(hit);
+    let m = materials[si.material];
+    let wo = -path.dir;
+    let cos_in = abs(dot(si.ng, wo));
+    if !(cos_in > 0.0) {
+        return;
+    }
+    path.dvcm *= mis(hit.t * hit.t);
+    path.dvcm /= mis(cos_in);
+    path.dvc /= mis(cos_in);
+    let k = path.length;
+    if BDPT && k + 1u <= globals.max_depth && k <= globals.max_light_vertices {
+        light_vertices[p * globals.max_light_vertices + k - 1u] =
+            LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err));
+        vertex_count[p] = k;
+    }
+    if k <= globals.max_depth {
+        connect_to_camera(path, si, m, wo);
+    }
+    if k + 1u > globals.max_depth {
+        return;
+    }
+    var rng = path.rng;
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng), true);
+    if !bs.ok {
+        return;
+    }
+    let pdf_rev = bsdf_pdf(m, bs.wi, wo, si.ng, si.ns);
+    let cos_out = abs(dot(si.ng, bs.wi));
+    path.dvc = mis(cos_out / bs.pdf) * (path.dvc * mis(pdf_rev) + path.dvcm);
+    path.dvcm = mis(1.0 / bs.pdf);
+    path.beta *= bs.weight;
+    if k >= globals.rr_depth {
+        let q = max(0.0, 1.0 - max3(path.beta));
+        if rng_next(&rng) < q {
+            return;
+        }
+        path.beta /= 1.0 - q;
+    }
+    if !(max3(path.beta) > 0.0) || !is_finite3(path.beta) {
+        return;
+    }
+    path.rng = rng;
+    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
+    path.dir = bs.wi;
+    path.length = k + 1u;
+    paths[p] = path;
+    let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
+    queue_out[n] = p;
+}
+
+// t = 1 [tech. rep. (46)-(47)]: splat β · f · We-factor into the pixel the vertex projects to.
+fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f) {
+    let to_cam = globals.cam_pos - si.p;
+    let r2 = dot(to_cam, to_cam);
+    if !(r2 > 0.0) {
+        return;
+    }
+    let w_cam = to_cam / sqrt(r2);
+    let ch = camera_project(-w_cam);
+    if !ch.ok {
+        return;
+    }
+    let f = bsdf_eval(m, wo, w_cam, si.ng, si.ns, true);
+    if !(max3(f) > 0.0) {
+        return;
+    }
+    var w = 1.0;
+    if BDPT {
+        let pdf_rev = bsdf_pdf(m, w_cam, wo, si.ng, si.ns);
+        let camera_pdf_a = camera_pdf_w(ch.cos_theta) * abs(dot(si.ng, w_cam)) / r2;
+        let w_light = mis(camera_pdf_a / globals.light_paths) * (path.dvcm + path.dvc * mis(pdf_rev));
+        w = mis_weight(w_light, 0.0);
+    }
+    let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;
+    let c = path.beta * f * (w / (globals.pixel_area * c3 * r2 * globals.light_paths));
+    let o = offset_ray_origin(si.p, si.p_err, si.ng, w_cam);
+    push_connection(ConnectionRay(o, 1.0 - 1e-4, globals.cam_pos - o, raster_to_pixel(ch.raster), c, (path.length + 1u) | (1u << 16u), w, 0u, 0u, 0u));
+}
