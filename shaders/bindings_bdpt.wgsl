@@ -12,4 +12,6 @@
 @group(1) @binding(9) var<storage, read_write> vertex_count: array<u32>;
 @group(1) @binding(10) var<storage, read_write> splat_accum: array<atomic<u32>>;
 @group(1) @binding(11) var<storage, read_write> strategy_accum: array<atomic<u32>>;
+// Per-strategy images, (weighted, unweighted) for each (s, t) kept, as sums over passes.
+@group(1) @binding(12) var<storage, read_write> strategy_film: array<FilmPixel>;
 @group(2) @binding(0) var<uniform> batch: BatchParams;

@@ -48,6 +48,40 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
     fixed_add(acc, 6u * slot + 4u, c.z);
 }
 
+// Strategy images kept: Σ_{d ≤ depth} (d + 2).
+fn strategy_image_count() -> u32 {
+    if globals.strategy_depth == 0xffffffffu {
+        return 0u;
+    }
+    let d = globals.strategy_depth;
+    return (d + 1u) * (d + 4u) / 2u;
+}
+
+// Reads and clears one pixel's fixed-point sum: the pass's value.
+fn take_fixed(acc: u32, slot: u32) -> vec3f {
+    var v = vec3f(0.0);
+    for (var c = 0u; c < 3u; c++) {
+        var lo: u32;
+        var hi: u32;
+        if acc == ACC_SPLAT {
+            lo = atomicExchange(&splat_accum[6u * slot + 2u * c], 0u);
+            hi = atomicExchange(&splat_accum[6u * slot + 2u * c + 1u], 0u);
+        } else {
+            lo = atomicExchange(&strategy_accum[6u * slot + 2u * c], 0u);
+            hi = atomicExchange(&strategy_accum[6u * slot + 2u * c + 1u], 0u);
+        }
+        if hi >= 0x80000000u {
+            atomicAdd(&stats[S_OVERFLOW], 1u);
+        }
+        v[c] = f32(hi) * (TWO32 / SPLAT_SCALE) + f32(lo) / SPLAT_SCALE;
+    }
+    return v;
+}
+
+fn add_sample(px: FilmPixel, v: vec3f) -> FilmPixel {
+    return FilmPixel(px.sum + vec4f(v, 1.0), px.sum_sq + vec4f(v * v, 1.0));
+}
+
 // Strategy (s, t) → image index: depth d = s + t − 2 has s = 0 … d + 1.
 fn strategy_index(s: u32, t: u32) -> u32 {
     let d = s + t - 2u;

@@ -248,8 +248,8 @@ fn render(a: RenderArgs) -> Result<()> {
     write_image(&a.output, film.width, film.height, &film.mean(), a.exposure)?;
     if let Some(dir) = &a.strategies {
         for ((s, t), weighted, unweighted) in r.strategy_images()? {
-            write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted, 0.0)?;
-            write_image(&dir.join(format!("s{s}_t{t}_unweighted.exr")), film.width, film.height, &unweighted, 0.0)?;
+            write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted.mean(), 0.0)?;
+            write_image(&dir.join(format!("s{s}_t{t}_unweighted.exr")), film.width, film.height, &unweighted.mean(), 0.0)?;
         }
         eprintln!("strategy images (s + t − 2 ≤ {}) written to {}", a.strategies_depth, dir.display());
     }

@@ -17,12 +17,9 @@ use crate::gpu::layout::{self, BatchParams, ConnectionRay, FilmPixel, Globals, H
 use crate::gpu::{readback, shader, Gpu};
 use crate::scene::{Camera, Scene};
 use anyhow::{bail, Context, Result};
-use glam::Vec3;
 use std::collections::HashMap;
 
 const PARAM_SLOTS: u32 = 64;
-/// Fixed-point scale of the splat counters (shaders/splat.wgsl).
-const SPLAT_SCALE: f64 = 16777216.0;
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
 fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
@@ -58,7 +55,7 @@ pub struct Renderer {
     film: wgpu::Buffer,
     stats: wgpu::Buffer,
     args: wgpu::Buffer,
-    strategies: wgpu::Buffer,
+    strategy_film: wgpu::Buffer,
     strategy_images: u32,
     /// Samples per pixel accumulated so far.
     pub samples: u32,
@@ -150,14 +147,18 @@ impl Renderer {
                 max_binding >> 20
             );
         }
-        let strategies = rw_buffer(&device, "strategy images", strategy_bytes, none);
+        let strategies = rw_buffer(&device, "strategy splats", strategy_bytes, none);
+        let strategy_film = rw_buffer(&device, "strategy images", strategy_images as u64 * 2 * film_bytes, none);
+        if strategy_images as u64 * 2 * film_bytes > max_binding {
+            bail!("strategy images up to depth {} need more than this device's storage binding limit of {} MiB", strategy_depth.unwrap_or(0), max_binding >> 20);
+        }
         for (what, bytes) in [("light vertices", lv_count * lv_size), ("connection rays", b * rays_per_path * shadow_size)] {
             if bytes > max_binding {
                 bail!("{what} need {} MiB per batch, over this device's storage binding limit of {} MiB", bytes >> 20, max_binding >> 20);
             }
         }
 
-        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 12 } else { 8 }, false);
+        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 13 } else { 8 }, false);
         let control_layout = storage_layout(&device, "control", 1, false);
         let batch_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("batch"),
@@ -175,7 +176,7 @@ impl Renderer {
         let wave = |qa: &wgpu::Buffer, qb: &wgpu::Buffer| {
             let mut all = vec![&paths, &hits, qa, qb, &shadow, &counters, &film, &stats];
             if bidirectional {
-                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies]);
+                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies, &strategy_film]);
             }
             bind_all(&device, "wavefront", &wave_layout, &all)
         };
@@ -288,7 +289,7 @@ impl Renderer {
             film,
             stats,
             args,
-            strategies,
+            strategy_film,
             strategy_images,
             samples: 0,
             profiler: None,
@@ -445,25 +446,17 @@ impl Renderer {
         })
     }
 
-    /// The image of every (s, t) strategy kept (`strategy_depth`): ((s, t), weighted, unweighted),
-    /// each the strategy's estimate of the pixel measurement over the samples so far.
-    pub fn strategy_images(&self) -> Result<Vec<((u32, u32), Vec<Vec3>, Vec<Vec3>)>> {
+    /// The image of every (s, t) strategy kept (`strategy_depth`): ((s, t), MIS-weighted,
+    /// unweighted), each a film of the strategy's estimate of the pixel measurement.
+    pub fn strategy_images(&self) -> Result<Vec<((u32, u32), Film, Film)>> {
         if self.strategy_images == 0 {
             return Ok(Vec::new());
         }
         let n = self.pixels() as usize;
-        let raw: Vec<u32> = readback::read(&self.device, &self.queue, &self.strategies, self.strategy_images as usize * 2 * n * 6)?;
-        let spp = self.samples.max(1) as f64;
-        let image = |k: usize| -> Vec<Vec3> {
-            (0..n)
-                .map(|p| {
-                    let base = 6 * (k * n + p);
-                    let ch = |c: usize| ((raw[base + 2 * c] as f64 + raw[base + 2 * c + 1] as f64 * 4294967296.0) / SPLAT_SCALE / spp) as f32;
-                    Vec3::new(ch(0), ch(1), ch(2))
-                })
-                .collect()
-        };
-        Ok((0..self.strategy_images).map(|k| (strategy_of(k), image(2 * k as usize), image(2 * k as usize + 1))).collect())
+        let px: Vec<FilmPixel> = readback::read(&self.device, &self.queue, &self.strategy_film, self.strategy_images as usize * 2 * n)?;
+        let (w, h, spp) = (self.settings.width, self.settings.height, self.samples);
+        let film = |k: usize| Film::from_sums(w, h, spp, &px[k * n..(k + 1) * n]);
+        Ok((0..self.strategy_images).map(|k| (strategy_of(k), film(2 * k as usize), film(2 * k as usize + 1))).collect())
     }
 
     /// Restarts accumulation (film and counters cleared).
@@ -471,7 +464,7 @@ impl Renderer {
         let mut enc = self.device.create_command_encoder(&Default::default());
         enc.clear_buffer(&self.film, 0, None);
         enc.clear_buffer(&self.stats, 0, None);
-        enc.clear_buffer(&self.strategies, 0, None);
+        enc.clear_buffer(&self.strategy_film, 0, None);
         self.queue.submit([enc.finish()]);
         self.samples = 0;
     }

@@ -75,21 +75,52 @@ pub fn load(rel: &str) -> Scene {
     duality::scene::load_gltf(&repo_path(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
 }
 
+/// A per-pixel estimate and the variance of that estimate.
+pub struct Estimate {
+    pub width: u32,
+    pub height: u32,
+    pub mean: Vec<glam::Vec3>,
+    pub var: Vec<glam::Vec3>,
+}
+
+impl Estimate {
+    pub fn of(f: &Film) -> Estimate {
+        let n = f.spp.max(1) as f32;
+        Estimate { width: f.width, height: f.height, mean: f.mean(), var: f.sample_variance().iter().map(|v| *v / n).collect() }
+    }
+
+    /// The sum of several estimates from the same samples: the variance of a sum of correlated
+    /// terms is at most (Σ σᵢ)² (Cauchy–Schwarz), a conservative bound.
+    pub fn sum_correlated(parts: &[Estimate]) -> Estimate {
+        let (w, h) = (parts[0].width, parts[0].height);
+        let n = parts[0].mean.len();
+        let mean = (0..n).map(|i| parts.iter().map(|p| p.mean[i]).sum()).collect();
+        let var = (0..n)
+            .map(|i| {
+                let sd: glam::Vec3 = parts.iter().map(|p| p.var[i].max(glam::Vec3::ZERO).powf(0.5)).sum();
+                sd * sd
+            })
+            .collect();
+        Estimate { width: w, height: h, mean, var }
+    }
+}
+
 /// Per-block two-sample z-tests between two independent renders of the same measurement, each
 /// block's variance from the per-pixel sample variances; plus a whole-image test per channel.
 /// Bonferroni: `tests` is how many comparisons the caller makes in all, at family-wise α = 1e-3.
-/// Returns a description of the worst block for the failure message.
 pub fn assert_same_measurement(a: &Film, b: &Film, block: u32, tests: f64, what: &str) {
+    assert_same_estimate(&Estimate::of(a), &Estimate::of(b), block, tests, what)
+}
+
+pub fn assert_same_estimate(a: &Estimate, b: &Estimate, block: u32, tests: f64, what: &str) {
     let z_crit = normal_quantile(1e-3 / tests);
-    let stats = |f: &Film, x0: u32, y0: u32, w: u32, h: u32, c: usize| -> (f64, f64) {
-        let var = f.sample_variance();
-        let mean = f.mean();
+    let stats = |f: &Estimate, x0: u32, y0: u32, w: u32, h: u32, c: usize| -> (f64, f64) {
         let (mut m, mut v, mut n) = (0.0, 0.0, 0.0);
         for y in y0..(y0 + h).min(f.height) {
             for x in x0..(x0 + w).min(f.width) {
                 let i = (y * f.width + x) as usize;
-                m += mean[i][c] as f64;
-                v += var[i][c] as f64 / f.spp as f64;
+                m += f.mean[i][c] as f64;
+                v += f.var[i][c] as f64;
                 n += 1.0;
             }
         }
