@@ -69,6 +69,17 @@ class Builder:
         self.nodes.append({"name": name, "translation": list(position),
                            "extensions": {"KHR_lights_punctual": {"light": len(self.lights) - 1}}})
 
+    def directional_light(self, name, direction, color, intensity):
+        self.extensions_used.add("KHR_lights_punctual")
+        self.lights.append({"name": name, "type": "directional", "color": list(color), "intensity": intensity})
+        back = norm(tuple(-c for c in direction))  # the node's +Z; the light travels along -Z
+        ref = (0.0, 1.0, 0.0) if abs(back[1]) < 0.9 else (1.0, 0.0, 0.0)
+        x = norm(cross(ref, back))
+        y = cross(back, x)
+        matrix = list(x) + [0.0] + list(y) + [0.0] + list(back) + [0.0, 0.0, 0.0, 0.0, 1.0]
+        self.nodes.append({"name": name, "matrix": matrix,
+                           "extensions": {"KHR_lights_punctual": {"light": len(self.lights) - 1}}})
+
     def write(self, name):
         out_dir = os.path.join(HERE, name)
         os.makedirs(out_dir, exist_ok=True)
@@ -239,7 +250,22 @@ def door_ajar():
     b.write("door-ajar")
 
 
-SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar}
+def sun_courtyard():
+    """A courtyard under a directional light (the sun, 3 W/m^2): a floor, two walls and a box,
+    with hard shadows and a sky left black."""
+    b = Builder()
+    white = b.material("white", (0.7, 0.7, 0.7))
+    blue = b.material("blue", (0.2, 0.3, 0.6))
+    b.mesh("floor", [[(-2, 0, -2), (-2, 0, 2), (2, 0, 2), (2, 0, -2)]], white)
+    b.mesh("back_wall", [[(-2, 0, -2), (2, 0, -2), (2, 1.5, -2), (-2, 1.5, -2)]], white)
+    b.mesh("left_wall", [[(-2, 0, -2), (-2, 1.5, -2), (-2, 1.5, 2), (-2, 0, 2)]], blue)
+    b.mesh("box", rotated_box(0.3, -0.4, 0.8, 0.8, 25.0, 0.0, 0.8), white)
+    b.directional_light("sun", norm((-0.45, -1.0, -0.6)), (1.0, 0.95, 0.85), 3.0)
+    b.camera("camera", (-1.0, 2.3, 4.0), (0.3, 0.2, -0.8), 45.0)
+    b.write("sun-courtyard")
+
+
+SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

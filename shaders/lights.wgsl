@@ -3,6 +3,7 @@
 
 override HAS_AREA_LIGHTS: bool = true;
 override HAS_POINT_LIGHTS: bool = true;
+override HAS_DIRECTIONAL_LIGHTS: bool = true;
 
 struct LightSample {
     p: vec3f,       // point on the light
@@ -46,6 +47,18 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
             s.emit_pdf_w = 1.0 / (4.0 * PI);
             s.cos_l = 1.0;
         }
+        return s;
+    }
+    if HAS_DIRECTIONAL_LIGHTS && light.kind == LIGHT_DIRECTIONAL {
+        // Irradiance E from −direction; the shadow ray runs to a point beyond the scene.
+        let wi = -light.direction;
+        s.p = ref_p + wi * (2.0 * light.radius + distance(ref_p, light.position));
+        s.li = light.emission;
+        s.pdf = light.pmf;
+        s.is_delta = true;
+        s.direct_pdf_w = 1.0;
+        s.emit_pdf_w = 1.0 / (PI * light.radius * light.radius);
+        s.cos_l = 1.0;
         return s;
     }
     if HAS_AREA_LIGHTS && light.kind == LIGHT_AREA {
@@ -102,11 +115,13 @@ struct EmissionSample {
     cos_l: f32,
     is_delta: bool,
     double_sided: bool,
+    // From an infinitely distant light: the first segment has no 1/r² (SmallVCM §5.1).
+    is_infinite: bool,
     ok: bool,
 }
 
 fn sample_le(u_sel: f32, u_pos: vec2f, u_dir: vec2f) -> EmissionSample {
-    var e = EmissionSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, 0.0, 0.0, false, false, false);
+    var e = EmissionSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, 0.0, 0.0, false, false, false, false);
     if globals.light_count == 0u {
         return e;
     }
@@ -122,6 +137,23 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir: vec2f) -> EmissionSample {
         e.pdf_emit = light.pmf / (4.0 * PI);
         e.cos_l = 1.0;
         e.is_delta = true;
+        e.ok = light.pmf > 0.0;
+        return e;
+    }
+    if HAS_DIRECTIONAL_LIGHTS && light.kind == LIGHT_DIRECTIONAL {
+        // A disk of the bounding sphere's radius, perpendicular to the light, just outside the
+        // sphere (pbrt-v4 DirectionalLight::SampleLe).
+        let r = light.radius;
+        let frame = basis(light.direction);
+        let d = r * sample_concentric_disk(u_pos);
+        e.p = light.position - light.direction * r + frame[0] * d.x + frame[1] * d.y;
+        e.dir = light.direction;
+        e.le = light.emission;
+        e.pdf_pos = light.pmf;
+        e.pdf_emit = light.pmf / (PI * r * r);
+        e.cos_l = 1.0;
+        e.is_delta = true;
+        e.is_infinite = true;
         e.ok = light.pmf > 0.0;
         return e;
     }

@@ -17,14 +17,19 @@ struct Material {
 
 const LIGHT_AREA: u32 = 0u;
 const LIGHT_POINT: u32 = 1u;
+const LIGHT_DIRECTIONAL: u32 = 2u;
 
 struct Light {
-    // Point: position; area: unused (vertices come from the triangle).
+    // Point: position; directional: the scene's bounding-sphere centre; area: unused.
     position: vec3f,
     kind: u32,
-    // Point: radiant intensity I; area: radiance Le.
+    // Point: radiant intensity I; directional: irradiance E; area: radiance Le.
     emission: vec3f,
     tri: u32,
+    // Directional: the direction light travels.
+    direction: vec3f,
+    // Directional: the bounding-sphere radius (its emission disk).
+    radius: f32,
     // Probability of choosing this light (∝ power), the same everywhere it is used.
     pmf: f32,
     area: f32,
@@ -99,9 +104,13 @@ struct SubpathState {
     dvcm: f32,
     dvc: f32,
     rng: u32,
-    pad0: u32,
+    // SUBPATH_* bits.
+    flags: u32,
     pad1: u32,
 }
+
+// The subpath starts at an infinitely distant light: no 1/r² at its first segment (SmallVCM).
+const SUBPATH_INFINITE: u32 = 1u;
 
 // A stored light subpath vertex (not the light point itself).
 struct LightVertex {

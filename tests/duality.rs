@@ -5,11 +5,12 @@ mod common;
 
 use duality::render::{Integrator, MisHeuristic, RenderSettings};
 
-const SCENES: [&str; 4] = [
+const SCENES: [&str; 5] = [
     "scenes/cornell-box/cornell-box.gltf",
     "scenes/point-box/point-box.gltf",
     "scenes/door-ajar/door-ajar.gltf",
     "scenes/light-on-wall/light-on-wall.gltf",
+    "scenes/sun-courtyard/sun-courtyard.gltf",
 ];
 
 fn settings(integrator: Integrator, seed: u32) -> RenderSettings {
@@ -17,8 +18,11 @@ fn settings(integrator: Integrator, seed: u32) -> RenderSettings {
 }
 
 fn check_scene(path: &str, spp: [u32; 3]) {
+    check(common::load(path), path, spp)
+}
+
+fn check(scene: duality::scene::Scene, path: &str, spp: [u32; 3]) {
     let gpu = common::gpu();
-    let scene = common::load(path);
     let films: Vec<_> = [Integrator::Pt, Integrator::Lt, Integrator::Bdpt]
         .iter()
         .zip(spp)
@@ -55,6 +59,22 @@ fn door_ajar_pt_lt_bdpt_agree() {
 #[test]
 fn light_touching_wall_pt_lt_bdpt_agree() {
     check_scene(SCENES[3], [512, 512, 256]);
+}
+
+#[test]
+fn directional_light_pt_lt_bdpt_agree() {
+    check_scene(SCENES[4], [512, 512, 256]);
+}
+
+/// Shading normals: a smooth-shaded sphere (interpolated NORMALs far from the facets' normals at
+/// this coarse tessellation). Importance transport needs Veach's adjoint correction to agree.
+#[test]
+fn shading_normals_pt_lt_bdpt_agree() {
+    let mut scene = common::cornell_box();
+    let white = scene.materials.iter().position(|m| m.name == "white").unwrap() as u32;
+    scene.triangles.extend(duality::scene::mesh::icosphere(glam::Vec3::new(0.08, 0.42, 0.1), 0.1, 1, white));
+    assert!(scene.features().shading_normals);
+    check(scene, "cornell box + smooth sphere", [512, 512, 256]);
 }
 
 #[test]

@@ -41,6 +41,7 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     path.beta = e.le * (e.cos_l / e.pdf_emit);
     path.dvcm = mis(e.pdf_pos / e.pdf_emit);
     path.dvc = select(mis(e.cos_l / e.pdf_emit), 0.0, e.is_delta);
+    path.flags = select(0u, SUBPATH_INFINITE, e.is_infinite);
     paths[i] = path;
 }
 

@@ -44,7 +44,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     // Next-event estimation.
     let u_sel = rng_next(&rng);
     let u_light = rng_next2(&rng);
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS) && globals.light_count > 0u {
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);

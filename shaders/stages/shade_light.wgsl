@@ -20,7 +20,9 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
     if !(cos_in > 0.0) {
         return;
     }
-    path.dvcm *= mis(hit.t * hit.t);
+    if path.length > 1u || (path.flags & SUBPATH_INFINITE) == 0u {
+        path.dvcm *= mis(hit.t * hit.t);
+    }
     path.dvcm /= mis(cos_in);
     path.dvc /= mis(cos_in);
     let k = path.length;

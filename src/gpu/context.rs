@@ -1,9 +1,12 @@
 use anyhow::{anyhow, Context, Result};
+use std::sync::{Arc, Mutex};
 
 /// The adapter and device everything runs on. The adapter comes from the environment
 /// (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME`), else the primary backends' default; the device gets the
 /// adapter's own limits (wgpu's defaults allow only 8 storage buffers per stage).
 pub struct Gpu {
+    /// Validation errors raised outside an error scope (wgpu's default would panic).
+    pub errors: Arc<Mutex<Vec<String>>>,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
@@ -39,11 +42,28 @@ impl Gpu {
             trace: wgpu::Trace::Off,
         }))
         .with_context(|| format!("cannot create a device on adapter '{}'", info.name))?;
-        Ok(Gpu { device, queue, info, limits, timestamps })
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(format!("{e:?}"));
+            }
+        }));
+        Ok(Gpu { errors, device, queue, info, limits, timestamps })
     }
 
     pub fn describe(&self) -> String {
         format!("{} ({:?}, {:?}, driver {} {})", self.info.name, self.info.backend, self.info.device_type, self.info.driver, self.info.driver_info)
+    }
+
+    /// The first GPU error raised since the last call, if any.
+    pub fn take_error(errors: &Mutex<Vec<String>>) -> Result<()> {
+        let mut v = errors.lock().map_err(|_| anyhow!("GPU error log poisoned"))?;
+        let first = v.drain(..).next();
+        match first {
+            Some(e) => Err(anyhow!("GPU error: {e}")),
+            None => Ok(()),
+        }
     }
 
     /// Runs `f` inside an error scope: validation errors become an `Err` instead of a panic.

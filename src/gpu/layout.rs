@@ -15,6 +15,7 @@ pub struct Material {
 
 pub const LIGHT_AREA: u32 = 0;
 pub const LIGHT_POINT: u32 = 1;
+pub const LIGHT_DIRECTIONAL: u32 = 2;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -23,6 +24,8 @@ pub struct Light {
     pub kind: u32,
     pub emission: [f32; 3],
     pub tri: u32,
+    pub direction: [f32; 3],
+    pub radius: f32,
     pub pmf: f32,
     pub area: f32,
     pub double_sided: u32,
@@ -96,7 +99,7 @@ pub struct SubpathState {
     pub dvcm: f32,
     pub dvc: f32,
     pub rng: u32,
-    pub pad0: u32,
+    pub flags: u32,
     pub pad1: u32,
 }
 
@@ -190,7 +193,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
     vec![
         layout_of!(BvhNode, "BvhNode", [lo, left_or_first, hi, count]),
         layout_of!(Material, "Material", [base_color, kind, emission, double_sided]),
-        layout_of!(Light, "Light", [position, kind, emission, tri, pmf, area, double_sided, pad]),
+        layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad]),
         layout_of!(AliasEntry, "AliasEntry", [q, alias_index]),
         layout_of!(
             Globals,
@@ -204,7 +207,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, pad]),
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
-        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, pad0, pad1]),
+        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, pad1]),
         layout_of!(LightVertex, "LightVertex", [p, material, ng, length, ns, dvcm, wo, dvc, beta, p_err]),
         layout_of!(
             ConnectionRay,

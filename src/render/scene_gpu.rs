@@ -1,7 +1,7 @@
 //! The scene on the GPU: BVH, triangles in BVH order, materials, lights and their alias table.
 
 use crate::bvh::{self, Bvh};
-use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_POINT, NO_LIGHT};
+use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_POINT, NO_LIGHT};
 use crate::gpu::Gpu;
 use crate::sampling::alias_table;
 use crate::scene::{Features, Scene};
@@ -105,6 +105,19 @@ impl SceneGpu {
             power.push(4.0 * std::f64::consts::PI * l.intensity.element_sum() as f64 / 3.0);
             lights.push(Light { kind: LIGHT_POINT, position: l.position.into(), emission: l.intensity.into(), ..Default::default() });
         }
+        let (centre, radius) = scene.bounding_sphere();
+        for l in &scene.directional_lights {
+            // Φ = E · π R²: all the light that crosses the scene's bounding disk.
+            power.push(std::f64::consts::PI * (radius as f64).powi(2) * l.irradiance.element_sum() as f64 / 3.0);
+            lights.push(Light {
+                kind: LIGHT_DIRECTIONAL,
+                position: centre.into(),
+                emission: l.irradiance.into(),
+                direction: l.direction.into(),
+                radius,
+                ..Default::default()
+            });
+        }
         let (alias, pmf) = alias_table(&power);
         for (l, p) in lights.iter_mut().zip(&pmf) {
             l.pmf = *p;
@@ -181,6 +194,7 @@ impl SceneGpu {
         vec![
             ("HAS_AREA_LIGHTS", b(self.features.area_lights)),
             ("HAS_POINT_LIGHTS", b(self.features.point_lights)),
+            ("HAS_DIRECTIONAL_LIGHTS", b(self.features.directional_lights)),
             ("HAS_BACKGROUND", b(self.features.background)),
             ("THIN_LENS", b(self.features.thin_lens)),
         ]

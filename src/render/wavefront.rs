@@ -40,6 +40,7 @@ fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
 }
 
 pub struct Renderer {
+    errors: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
     device: wgpu::Device,
     queue: wgpu::Queue,
     pub scene: SceneGpu,
@@ -65,7 +66,7 @@ pub struct Renderer {
 fn rw_buffer(device: &wgpu::Device, label: &str, size: u64, extra: wgpu::BufferUsages) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
-        size: size.max(16),
+        size: size.max(256), // never smaller than one element of any struct bound
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST | extra,
         mapped_at_creation: false,
     })
@@ -274,6 +275,7 @@ impl Renderer {
             ..Default::default()
         };
         let mut r = Renderer {
+            errors: gpu.errors.clone(),
             queue: gpu.queue.clone(),
             device,
             scene,
@@ -419,7 +421,7 @@ impl Renderer {
     /// Blocks until the submitted work is done.
     pub fn wait(&self) -> Result<()> {
         self.device.poll(wgpu::PollType::wait_indefinitely()).context("waiting for the GPU")?;
-        Ok(())
+        Gpu::take_error(&self.errors)
     }
 
     /// GPU time per stage since the last call (profiling must be on).

@@ -8,6 +8,7 @@ pub struct Features {
     pub lambertian: bool,
     pub area_lights: bool,
     pub point_lights: bool,
+    pub directional_lights: bool,
     pub shading_normals: bool,
     pub background: bool,
     pub thin_lens: bool,
@@ -19,6 +20,7 @@ impl Features {
             lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
             area_lights: scene.emissive_triangle_count() > 0,
             point_lights: !scene.point_lights.is_empty(),
+            directional_lights: !scene.directional_lights.is_empty(),
             shading_normals: scene.triangles.iter().any(|t| t.n.is_some()),
             background: scene.background.max_element() > 0.0,
             thin_lens: scene.cameras.iter().any(|c| !c.is_pinhole()),
@@ -27,7 +29,7 @@ impl Features {
 
     /// Whether next-event estimation has anything to sample.
     pub fn has_lights(&self) -> bool {
-        self.area_lights || self.point_lights
+        self.area_lights || self.point_lights || self.directional_lights
     }
 }
 
@@ -42,6 +44,7 @@ impl fmt::Display for Features {
         push(self.lambertian, "material:lambertian");
         push(self.area_lights, "light:area");
         push(self.point_lights, "light:point");
+        push(self.directional_lights, "light:directional");
         push(self.shading_normals, "shading-normals");
         push(self.background, "background:constant");
         push(self.thin_lens, "camera:thin-lens");

@@ -1,7 +1,7 @@
 //! glTF 2.0 → [`Scene`], as `shared/scene-semantics.md` reads it.
 //! Every accessor range is checked before it is read, so malformed files give an error, not a panic.
 
-use super::{Camera, Material, MaterialKind, PointLight, Scene, SceneError, Triangle};
+use super::{Camera, DirectionalLight, Material, MaterialKind, PointLight, Scene, SceneError, Triangle};
 use glam::{Mat3, Mat4, Vec3};
 use gltf::khr_lights_punctual::Kind as LightKind;
 use std::collections::BTreeMap;
@@ -54,6 +54,7 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
         triangles: Vec::new(),
         materials,
         point_lights: Vec::new(),
+        directional_lights: Vec::new(),
         cameras: Vec::new(),
         background: Vec3::ZERO,
         warnings: Vec::new(),
@@ -127,7 +128,13 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
                     LightKind::Point => {
                         scene.point_lights.push(PointLight { position: world.transform_point3(Vec3::ZERO), intensity: colour })
                     }
-                    LightKind::Directional => warnings.add("directional lights (not yet supported, skipped)"),
+                    LightKind::Directional => {
+                        let direction = world.transform_vector3(-Vec3::Z).normalize_or_zero();
+                        if direction == Vec3::ZERO {
+                            return Err(err(format!("directional light of node {} has a degenerate direction", node.index())));
+                        }
+                        scene.directional_lights.push(DirectionalLight { direction, irradiance: colour })
+                    }
                     LightKind::Spot { .. } => warnings.add("spot lights (not yet supported, skipped)"),
                 }
             }

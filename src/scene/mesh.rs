@@ -1,6 +1,7 @@
 //! Programmatic geometry for tests and tools: closed meshes and simple scenes built in code.
 
 use super::{Camera, Material, PointLight, Scene, Triangle};
+pub use super::DirectionalLight;
 use glam::Vec3;
 
 /// Icosphere of `subdivisions` levels; outward winding, vertices shared exactly between faces
@@ -64,6 +65,7 @@ pub fn scene(name: &str, triangles: Vec<Triangle>, materials: Vec<Material>, poi
         triangles,
         materials,
         point_lights,
+        directional_lights: Vec::new(),
         cameras: camera.into_iter().collect(),
         background: Vec3::ZERO,
         warnings: Vec::new(),

@@ -73,6 +73,14 @@ pub struct PointLight {
     pub intensity: Vec3,
 }
 
+/// `KHR_lights_punctual` directional light: irradiance E = color × intensity (W·m⁻²) on a plane
+/// perpendicular to `direction`, the direction the light travels (the node's −Z).
+#[derive(Clone, Debug)]
+pub struct DirectionalLight {
+    pub direction: Vec3,
+    pub irradiance: Vec3,
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Triangle {
     pub p: [Vec3; 3],
@@ -97,6 +105,7 @@ pub struct Scene {
     pub triangles: Vec<Triangle>,
     pub materials: Vec<Material>,
     pub point_lights: Vec<PointLight>,
+    pub directional_lights: Vec<DirectionalLight>,
     pub cameras: Vec<Camera>,
     /// Constant background radiance (black unless the scene's extras say otherwise).
     pub background: Vec3,
@@ -122,6 +131,13 @@ impl Scene {
         } else {
             (lo, hi)
         }
+    }
+
+    /// Bounding sphere (centre, radius) of the geometry: directional lights emit from a disk of
+    /// this radius (pbrt's and SmallVCM's scene sphere).
+    pub fn bounding_sphere(&self) -> (Vec3, f32) {
+        let (lo, hi) = self.bounds();
+        (0.5 * (lo + hi), (0.5 * (hi - lo).length()).max(1e-3) * 1.01)
     }
 
     pub fn features(&self) -> Features {
@@ -160,7 +176,11 @@ impl Scene {
 
     /// Scene-semantics.md: a scene with no light at all is lit by a white background of radiance 1.
     pub(crate) fn apply_no_light_rule(&mut self) {
-        if self.emissive_triangle_count() == 0 && self.point_lights.is_empty() && self.background == Vec3::ZERO {
+        if self.emissive_triangle_count() == 0
+            && self.point_lights.is_empty()
+            && self.directional_lights.is_empty()
+            && self.background == Vec3::ZERO
+        {
             self.background = Vec3::ONE;
             self.warnings.push("the scene has no light: lit by a constant white background of radiance 1".into());
         }
