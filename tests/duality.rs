@@ -72,7 +72,7 @@ fn directional_light_pt_lt_bdpt_agree() {
 fn shading_normals_pt_lt_bdpt_agree() {
     let mut scene = common::cornell_box();
     let white = scene.materials.iter().position(|m| m.name == "white").unwrap() as u32;
-    scene.triangles.extend(duality::scene::mesh::icosphere(glam::Vec3::new(0.08, 0.42, 0.1), 0.1, 1, white));
+    scene.triangles.extend(duality::scene::mesh::icosphere(glam::Vec3::new(-0.15, 0.11, 0.17), 0.1, 0, white));
     assert!(scene.features().shading_normals);
     check(scene, "cornell box + smooth sphere", [512, 512, 256]);
 }
