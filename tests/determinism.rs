@@ -28,6 +28,24 @@ fn same_seed_renders_bitwise_identical_images() {
 }
 
 #[test]
+fn light_traced_and_bidirectional_splats_are_deterministic() {
+    // Fixed-point splats are integer sums: no dependence on the order atomics land in.
+    let gpu = common::gpu();
+    let scene = common::load("scenes/door-ajar/door-ajar.gltf");
+    let bits = |f: &duality::film::Film| f.sum.iter().flat_map(|v| v.to_array()).map(f32::to_bits).collect::<Vec<_>>();
+    for integrator in [duality::render::Integrator::Lt, duality::render::Integrator::Bdpt] {
+        let s = |batch| RenderSettings { integrator, max_depth: 6, ..settings(8, batch) };
+        let (a, sa) = common::render(&gpu, &scene, s(None), 4);
+        let (b, _) = common::render(&gpu, &scene, s(None), 4);
+        let (c, _) = common::render(&gpu, &scene, s(Some(500)), 4);
+        common::assert_finite(&a, &sa);
+        assert!(a.mean().iter().any(|p| p.max_element() > 0.0));
+        assert!(bits(&a) == bits(&b), "{integrator}: two renders with the same seed differ");
+        assert!(bits(&a) == bits(&c), "{integrator}: batch size changed the image");
+    }
+}
+
+#[test]
 fn cornell_box_converges_and_is_finite() {
     // relMSE against a 256-spp reference falls as 1/N: expected ratio between 4 and 16 spp is
     // (1/4 + 1/256) / (1/16 + 1/256) = 3.8; demand 2. (relMSE, not MSE: the light's edge pixels
