@@ -118,6 +118,9 @@ struct BenchArgs {
     /// Samples per pixel to time (after one warm-up sample).
     #[arg(long, default_value_t = 16)]
     spp: u32,
+    /// Integrators to measure, in turn (overrides --integrator).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "pt,lt,bdpt")]
+    integrators: Vec<Integrator>,
 }
 
 pub fn run() -> Result<()> {
@@ -314,47 +317,52 @@ fn bench(a: BenchArgs) -> Result<()> {
     if a.spp == 0 {
         bail!("--spp must be at least 1");
     }
-    let settings = a.settings.settings()?;
+    let base = a.settings.settings()?;
     let scene = load_scene(&a.scene)?;
     let gpu = Gpu::new()?;
-    let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
-    let pixels = settings.width as f64 * settings.height as f64;
-    r.render_samples(1);
-    r.wait()?;
-    // Throughput without timestamps.
-    let before = r.stats()?;
-    let t0 = Instant::now();
-    r.render_samples(a.spp);
-    r.wait()?;
-    let wall = t0.elapsed().as_secs_f64();
-    let after = r.stats()?;
-    let rays = (after.rays + after.shadow_rays - before.rays - before.shadow_rays) as f64;
     println!("adapter        {}", gpu.describe());
     println!("scene          {} ({} triangles)", a.scene.display(), scene.triangles.len());
-    println!(
-        "settings       {}×{}, {} spp, integrator {}, max depth {}, batch {} paths",
-        settings.width, settings.height, a.spp, settings.integrator, settings.max_depth, r.batch_size
-    );
-    println!("wall time      {wall:.3} s");
-    println!("paths/s        {}", si(pixels * a.spp as f64 / wall));
-    println!("rays/s         {} ({} rays incl. {} shadow)", si(rays / wall), rays, after.shadow_rays - before.shadow_rays);
-    // Per-stage GPU time, one sample at a time so the query set never fills.
-    if gpu.timestamps {
-        r.enable_profiling(&gpu)?;
-        let mut times = StageTimes::default();
-        for _ in 0..a.spp {
-            r.render_samples(1);
-            r.wait()?;
-            times.add(&r.stage_times()?);
+    for &integrator in &a.integrators {
+        let settings = RenderSettings { integrator, ..base.clone() };
+        let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
+        let pixels = settings.width as f64 * settings.height as f64;
+        r.render_samples(1);
+        r.wait()?;
+        // Throughput without timestamps.
+        let before = r.stats()?;
+        let t0 = Instant::now();
+        r.render_samples(a.spp);
+        r.wait()?;
+        let wall = t0.elapsed().as_secs_f64();
+        let after = r.stats()?;
+        let rays = (after.rays + after.shadow_rays - before.rays - before.shadow_rays) as f64;
+        println!();
+        println!("integrator     {integrator}");
+        println!(
+            "settings       {}×{}, {} spp, max depth {}, batch {} paths",
+            settings.width, settings.height, a.spp, settings.max_depth, r.batch_size
+        );
+        println!("wall time      {wall:.3} s");
+        println!("paths/s        {} (one camera and/or light path per pixel sample)", si(pixels * a.spp as f64 / wall));
+        println!("rays/s         {} ({} rays, {} of them shadow/connection rays)", si(rays / wall), rays, after.shadow_rays - before.shadow_rays);
+        // Per-stage GPU time, one sample at a time so the query set never fills.
+        if gpu.timestamps {
+            r.enable_profiling(&gpu)?;
+            let mut times = StageTimes::default();
+            for _ in 0..a.spp {
+                r.render_samples(1);
+                r.wait()?;
+                times.add(&r.stage_times()?);
+            }
+            println!("GPU time per stage (timestamp queries, {} spp):", a.spp);
+            let total = times.total();
+            for (name, t) in &times.0 {
+                println!("  {name:<16} {:>9.3} ms/spp  {:>5.1} %", t * 1e3 / a.spp as f64, 100.0 * t / total.max(1e-12));
+            }
+            println!("  {:<16} {:>9.3} ms/spp", "total", total * 1e3 / a.spp as f64);
+        } else {
+            println!("GPU time per stage: unavailable (adapter has no timestamp queries)");
         }
-        println!("GPU time per stage (timestamp queries, {} spp):", a.spp);
-        let total = times.total();
-        for (name, t) in &times.0 {
-            println!("  {name:<12} {:>9.3} ms/spp  {:>5.1} %", t * 1e3 / a.spp as f64, 100.0 * t / total.max(1e-12));
-        }
-        println!("  {:<12} {:>9.3} ms/spp", "total", total * 1e3 / a.spp as f64);
-    } else {
-        println!("GPU time per stage: unavailable (adapter has no timestamp queries)");
     }
     Ok(())
 }
