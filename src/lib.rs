@@ -5,8 +5,10 @@
 
 pub mod bvh;
 pub mod cli;
+pub mod converge;
 pub mod film;
 pub mod gpu;
+pub mod metrics;
 pub mod render;
 pub mod sampling;
 pub mod scene;

@@ -1,8 +1,10 @@
 //! The film: per-pixel sums of the measurement (box filter), and images written from it.
 
+mod font;
 mod output;
+pub mod plot;
 
-pub use output::{write_image, ImageFormat};
+pub use output::{read_exr, write_atomic, write_image, ImageFormat};
 
 use crate::gpu::layout::FilmPixel;
 use glam::Vec3;

@@ -80,3 +80,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     }
     result
 }
+
+/// Reads a linear RGB EXR (e.g. a reference render) as (width, height, pixels).
+pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<Vec3>)> {
+    let img = image::ImageReader::open(path)
+        .with_context(|| format!("{}: cannot open", path.display()))?
+        .with_guessed_format()
+        .with_context(|| format!("{}: cannot read", path.display()))?
+        .decode()
+        .with_context(|| format!("{}: not a readable image", path.display()))?
+        .into_rgb32f();
+    let (w, h) = img.dimensions();
+    Ok((w, h, img.pixels().map(|p| Vec3::new(p[0], p[1], p[2])).collect()))
+}

@@ -77,6 +77,9 @@ pub struct RenderSettings {
     /// Paths in flight per batch; `None` sizes it to the image and the device.
     pub batch_size: Option<u32>,
     pub mis: MisHeuristic,
+    /// Build pipelines for every feature instead of the scene's own (for measuring what
+    /// specialisation buys).
+    pub general_pipelines: bool,
     /// Keep the image of every (s, t) strategy with s + t − 2 ≤ this depth (LT and BDPT).
     pub strategy_depth: Option<u32>,
 }
@@ -93,6 +96,7 @@ impl Default for RenderSettings {
             camera: None,
             batch_size: None,
             mis: MisHeuristic::Balance,
+            general_pipelines: false,
             strategy_depth: None,
         }
     }

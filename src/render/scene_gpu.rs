@@ -62,8 +62,25 @@ pub(crate) fn storage_buffer<T: bytemuck::Pod + Default>(device: &wgpu::Device, 
 
 impl SceneGpu {
     pub fn new(gpu: &Gpu, scene: &Scene) -> Result<SceneGpu> {
+        Self::build(gpu, scene, false)
+    }
+
+    /// `general`: pipelines built for every feature (all switches on, every module composed in),
+    /// whatever the scene has: the baseline that scene specialisation is measured against.
+    pub fn build(gpu: &Gpu, scene: &Scene, general: bool) -> Result<SceneGpu> {
         let device = &gpu.device;
-        let features = scene.features();
+        let mut features = scene.features();
+        if general {
+            features = Features {
+                lambertian: true,
+                area_lights: true,
+                point_lights: true,
+                directional_lights: true,
+                shading_normals: true,
+                background: true,
+                thin_lens: true,
+            };
+        }
         let tris: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.p).collect();
         let bvh = bvh::build(&tris);
         let max_binding = gpu.limits.max_storage_buffer_binding_size as u64;

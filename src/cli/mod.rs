@@ -1,4 +1,6 @@
-//! The `duality` command line: render, info, bench.
+//! The `duality` command line: render, info, bench, reference, converge.
+
+mod accuracy;
 
 use crate::film::{write_image, ImageFormat};
 use crate::gpu::Gpu;
@@ -25,6 +27,10 @@ enum Command {
     Info { scene: PathBuf },
     /// Measure rays/s, paths/s and per-stage GPU time on the adapter in use.
     Bench(BenchArgs),
+    /// Render a long reference (two independent halves) with its own noise estimate (REF.json).
+    Reference(accuracy::ReferenceArgs),
+    /// Error against time for each integrator (or a knob sweep): CSV, log-log plot, equal-time images.
+    Converge(accuracy::ConvergeArgs),
 }
 
 #[derive(Args, Clone)]
@@ -80,6 +86,7 @@ impl SettingsArgs {
             camera: self.camera.clone(),
             batch_size: self.batch,
             mis: self.mis,
+            general_pipelines: false,
             strategy_depth: None,
         })
     }
@@ -129,6 +136,8 @@ pub fn run() -> Result<()> {
         Command::Render(a) => render(a),
         Command::Info { scene } => info(&scene),
         Command::Bench(a) => bench(a),
+        Command::Reference(a) => accuracy::reference(a),
+        Command::Converge(a) => accuracy::converge_cmd(a),
     }
 }
 
