@@ -1,17 +1,35 @@
-// BSDFs: eval, sample and pdf in both transport modes. Directions point away from the surface;
-// wo is toward the previous vertex of the subpath being extended, wi toward the next. eval returns
-// f·|cos θ_s| (shading normal), zero unless wo and wi are on the same geometric side (no leaks).
+// BSDFs of scene-semantics.md: eval, sample and pdf in both transport modes. Directions point
+// away from the surface; wo is toward the previous vertex of the subpath being extended, wi
+// toward the next. eval returns f·|cos θ_s| (shading normal) of the non-delta part; pdf is the
+// solid-angle density of sample() producing wi (lobe choice included), non-delta part only.
+// A delta lobe is reached only through sample(), which flags it. Geometric-side checks keep
+// reflection on wo's side and transmission on the other (no light leaks through shading normals).
 // Importance transport (light subpaths) multiplies by Veach's adjoint correction for shading
-// normals (thesis eq. 5.17), |wo·ns| |wi·ng| / (|wo·ng| |wi·ns|), so that both directions of
-// transport compute the same image.
+// normals (thesis eq. 5.17), |wo·ns| |wi·ng| / (|wo·ng| |wi·ns|); refraction scales radiance by
+// 1/η² and importance not (Veach §5.2).
 
-const BSDF_LAMBERTIAN: u32 = 0u;
+const MAT_LAMBERTIAN: u32 = 0u;
+const MAT_PBR: u32 = 1u;        // glTF metal/dielectric mix: GGX specular over Lambertian
+const MAT_DIELECTRIC: u32 = 2u; // solid glass (transmission + volume)
+const MAT_THIN: u32 = 3u;       // thin-walled glass (transmission without volume)
+
+// Below this α (roughness ≈ 0.01) a GGX lobe is a delta (mirror or perfect refraction).
+const DELTA_ALPHA: f32 = 1e-4;
+
+override HAS_PBR: bool = true;
+override HAS_DIELECTRIC: bool = true;
+override HAS_THIN: bool = true;
 
 struct BsdfSample {
     wi: vec3f,
     weight: vec3f, // f·|cos θ_s| / pdf
-    pdf: f32,
+    pdf: f32,      // for a delta lobe: the probability of choosing it
     ok: bool,
+    delta: bool,
+}
+
+fn no_sample() -> BsdfSample {
+    return BsdfSample(vec3f(0.0), vec3f(0.0), 0.0, false, false);
 }
 
 // Normals turned to the side of wo.
@@ -27,49 +45,358 @@ fn shading_correction(wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     return abs(dot(wo, ns)) * abs(dot(wi, ng)) / den;
 }
 
-fn bsdf_eval(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
-    let ngf = facing(ng, wo, ng);
-    let nsf = facing(ns, wo, ng);
-    let cos_s = dot(nsf, wi);
-    if dot(ngf, wi) <= 0.0 || cos_s <= 0.0 || dot(nsf, wo) <= 0.0 {
+fn is_delta_bsdf(m: Material) -> bool {
+    if m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN {
+        return m.alpha < DELTA_ALPHA;
+    }
+    return m.kind == MAT_PBR && m.alpha < DELTA_ALPHA && m.metallic >= 1.0;
+}
+
+// Relative index across the interface as seen from wo: entering a solid through its front face
+// (the geometric normal's side) gives ior, leaving gives 1/ior; a thin wall is always entered.
+fn eta_seen_from(m: Material, wo: vec3f, ng: vec3f) -> f32 {
+    if m.kind == MAT_THIN || dot(ng, wo) >= 0.0 {
+        return m.ior;
+    }
+    return 1.0 / m.ior;
+}
+
+// ---- glTF metal/dielectric mix (KHR_materials_specular's dielectric_f0, f90) ----
+
+fn pbr_spec_color(m: Material, voh: f32) -> vec3f {
+    let f_d = schlick(m.spec_f0, vec3f(m.spec_f90), voh);
+    let f_m = schlick(m.base_color, vec3f(1.0), voh);
+    return (1.0 - m.metallic) * f_d + m.metallic * f_m;
+}
+
+fn pbr_spec_probability(m: Material, cos_o: f32) -> f32 {
+    let ws = average(pbr_spec_color(m, cos_o));
+    let wd = average((1.0 - m.metallic) * (vec3f(1.0) - schlick(m.spec_f0, vec3f(m.spec_f90), cos_o)) * m.base_color);
+    if !(wd > 0.0) {
+        return 1.0;
+    }
+    if !(ws > 0.0) {
+        return 0.0;
+    }
+    return clamp(ws / (ws + wd), 0.1, 0.9);
+}
+
+fn pbr_eval(m: Material, wo: vec3f, wi: vec3f) -> vec3f {
+    let h = normalize(wo + wi);
+    let voh = max(dot(wo, h), 0.0);
+    let f_d = schlick(m.spec_f0, vec3f(m.spec_f90), voh);
+    var f = (1.0 - m.metallic) * (vec3f(1.0) - f_d) * m.base_color * INV_PI;
+    if m.alpha >= DELTA_ALPHA {
+        let spec = ggx_d(h, m.alpha) * ggx_g(wo, wi, m.alpha) / (4.0 * wo.z * wi.z);
+        f += pbr_spec_color(m, voh) * spec;
+    }
+    return f * wi.z;
+}
+
+fn pbr_pdf(m: Material, wo: vec3f, wi: vec3f) -> f32 {
+    let ps = pbr_spec_probability(m, wo.z);
+    var pdf = (1.0 - ps) * wi.z * INV_PI;
+    if m.alpha >= DELTA_ALPHA {
+        let h = normalize(wo + wi);
+        pdf += ps * ggx_pdf_visible(wo, h, m.alpha) / (4.0 * max(dot(wo, h), 1e-8));
+    }
+    return pdf;
+}
+
+fn pbr_sample(m: Material, wo: vec3f, u: vec3f) -> BsdfSample {
+    var s = no_sample();
+    let ps = pbr_spec_probability(m, wo.z);
+    var wi: vec3f;
+    if u.x < ps {
+        if m.alpha < DELTA_ALPHA {
+            s.wi = vec3f(-wo.x, -wo.y, wo.z);
+            s.weight = pbr_spec_color(m, wo.z) / ps;
+            s.pdf = ps;
+            s.delta = true;
+            s.ok = true;
+            return s;
+        }
+        let h = ggx_sample_visible(wo, m.alpha, u.yz);
+        wi = reflect(-wo, h);
+    } else {
+        wi = sample_cosine_hemisphere(u.yz);
+    }
+    if !(wi.z > 0.0) {
+        return s;
+    }
+    s.wi = wi;
+    s.pdf = pbr_pdf(m, wo, wi);
+    if !(s.pdf > 0.0) {
+        return no_sample();
+    }
+    s.weight = pbr_eval(m, wo, wi) / s.pdf;
+    s.ok = true;
+    return s;
+}
+
+// ---- rough dielectric (pbrt-v4 DielectricBxDF), frame z toward wo ----
+
+// The generalised half vector of (wo, wi) and the relative eta of that event.
+fn dielectric_half(wo: vec3f, wi: vec3f, etap_t: f32) -> vec4f {
+    let reflect_event = wi.z > 0.0;
+    let etap = select(etap_t, 1.0, reflect_event);
+    var wm = wi * etap + wo;
+    if dot(wm, wm) == 0.0 {
+        return vec4f(0.0);
+    }
+    wm = normalize(wm);
+    if wm.z < 0.0 {
+        wm = -wm;
+    }
+    if dot(wm, wi) * wi.z < 0.0 || dot(wm, wo) * wo.z < 0.0 {
+        return vec4f(0.0); // back-facing microfacet
+    }
+    return vec4f(wm, etap);
+}
+
+fn dielectric_eval(m: Material, wo: vec3f, wi: vec3f, etap_t: f32, importance: bool) -> vec3f {
+    let hm = dielectric_half(wo, wi, etap_t);
+    if hm.w == 0.0 {
         return vec3f(0.0);
     }
-    var f = m.base_color * INV_PI * cos_s;
+    let wm = hm.xyz;
+    let etap = hm.w;
+    let f = fresnel_dielectric(dot(wo, wm), etap_t);
+    let dg = ggx_d(wm, m.alpha) * ggx_g(wo, wi, m.alpha);
+    if wi.z > 0.0 {
+        return vec3f(dg * f / (4.0 * wo.z * wi.z));
+    }
+    let denom = (dot(wi, wm) + dot(wo, wm) / etap);
+    var ft = (1.0 - f) * dg * abs(dot(wi, wm) * dot(wo, wm) / (denom * denom * wo.z * wi.z));
+    if !importance {
+        ft /= etap * etap;
+    }
+    return m.base_color * ft;
+}
+
+fn dielectric_pdf(m: Material, wo: vec3f, wi: vec3f, etap_t: f32) -> f32 {
+    let hm = dielectric_half(wo, wi, etap_t);
+    if hm.w == 0.0 {
+        return 0.0;
+    }
+    let wm = hm.xyz;
+    let etap = hm.w;
+    let r = fresnel_dielectric(dot(wo, wm), etap_t);
+    let dv = ggx_pdf_visible(wo, wm, m.alpha);
+    if wi.z > 0.0 {
+        return dv / (4.0 * abs(dot(wo, wm))) * r;
+    }
+    let denom = dot(wi, wm) + dot(wo, wm) / etap;
+    return dv * abs(dot(wi, wm)) / (denom * denom) * (1.0 - r);
+}
+
+fn dielectric_sample(m: Material, wo: vec3f, u: vec3f, etap_t: f32, importance: bool) -> BsdfSample {
+    var s = no_sample();
+    if m.alpha < DELTA_ALPHA {
+        // Smooth: mirror with probability F, refraction with 1 − F (exact Fresnel, TIR included).
+        let r = fresnel_dielectric(wo.z, etap_t);
+        if u.x < r {
+            s.wi = vec3f(-wo.x, -wo.y, wo.z);
+            s.weight = vec3f(1.0);
+            s.pdf = r;
+        } else {
+            let t = refract_dir(wo, vec3f(0.0, 0.0, 1.0), etap_t);
+            if t.w == 0.0 {
+                return s;
+            }
+            s.wi = t.xyz;
+            s.weight = m.base_color;
+            if !importance {
+                s.weight /= etap_t * etap_t;
+            }
+            s.pdf = 1.0 - r;
+        }
+        s.delta = true;
+        s.ok = true;
+        return s;
+    }
+    let wm = ggx_sample_visible(wo, m.alpha, u.yz);
+    let r = fresnel_dielectric(dot(wo, wm), etap_t);
+    var wi: vec3f;
+    if u.x < r {
+        wi = reflect(-wo, wm);
+        if !(wi.z > 0.0) {
+            return s;
+        }
+    } else {
+        let t = refract_dir(wo, wm, etap_t);
+        if t.w == 0.0 || !(t.z < 0.0) {
+            return s;
+        }
+        wi = t.xyz;
+    }
+    s.wi = normalize(wi);
+    s.pdf = dielectric_pdf(m, wo, s.wi, etap_t);
+    if !(s.pdf > 0.0) {
+        return no_sample();
+    }
+    s.weight = dielectric_eval(m, wo, s.wi, etap_t, importance) * abs(s.wi.z) / s.pdf;
+    s.ok = true;
+    return s;
+}
+
+// ---- thin-walled dielectric: reflect F, transmit (1 − F) straight through, tinted, no
+// inter-reflection; a rough wall spreads the transmitted lobe as the reflected one, mirrored ----
+
+fn mirror_z(w: vec3f) -> vec3f {
+    return vec3f(w.x, w.y, -w.z);
+}
+
+fn thin_eval(m: Material, wo: vec3f, wi: vec3f) -> vec3f {
+    let wr = select(mirror_z(wi), wi, wi.z > 0.0);
+    let h = normalize(wo + wr);
+    let f = fresnel_dielectric(dot(wo, h), m.ior);
+    let spec = ggx_d(h, m.alpha) * ggx_g(wo, wr, m.alpha) / (4.0 * wo.z * wr.z);
+    if wi.z > 0.0 {
+        return vec3f(f * spec);
+    }
+    return m.base_color * ((1.0 - f) * spec);
+}
+
+fn thin_pdf(m: Material, wo: vec3f, wi: vec3f) -> f32 {
+    let wr = select(mirror_z(wi), wi, wi.z > 0.0);
+    let h = normalize(wo + wr);
+    let f = fresnel_dielectric(dot(wo, h), m.ior);
+    let p = ggx_pdf_visible(wo, h, m.alpha) / (4.0 * max(dot(wo, h), 1e-8));
+    return p * select(1.0 - f, f, wi.z > 0.0);
+}
+
+fn thin_sample(m: Material, wo: vec3f, u: vec3f) -> BsdfSample {
+    var s = no_sample();
+    if m.alpha < DELTA_ALPHA {
+        let r = fresnel_dielectric(wo.z, m.ior);
+        if u.x < r {
+            s.wi = vec3f(-wo.x, -wo.y, wo.z);
+            s.weight = vec3f(1.0);
+            s.pdf = r;
+        } else {
+            s.wi = -wo;
+            s.weight = m.base_color;
+            s.pdf = 1.0 - r;
+        }
+        s.delta = true;
+        s.ok = true;
+        return s;
+    }
+    let h = ggx_sample_visible(wo, m.alpha, u.yz);
+    let wr = reflect(-wo, h);
+    if !(wr.z > 0.0) {
+        return s;
+    }
+    let f = fresnel_dielectric(dot(wo, h), m.ior);
+    s.wi = select(mirror_z(wr), wr, u.x < f);
+    s.pdf = thin_pdf(m, wo, s.wi);
+    if !(s.pdf > 0.0) {
+        return no_sample();
+    }
+    s.weight = thin_eval(m, wo, s.wi) * abs(s.wi.z) / s.pdf;
+    s.ok = true;
+    return s;
+}
+
+// ---- dispatch ----
+
+// Local frame about the shading normal turned to wo's geometric side.
+fn shading_frame(wo: vec3f, ng: vec3f, ns: vec3f) -> mat3x3f {
+    return basis(facing(ns, wo, ng));
+}
+
+// Geometric and shading sides agree for wi's event (reflection or transmission).
+fn sides_ok(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, lo: vec3f, li: vec3f) -> bool {
+    let transmit_g = dot(ng, wo) * dot(ng, wi) < 0.0;
+    let transmit_s = li.z < 0.0;
+    if !(lo.z > 0.0) || transmit_g != transmit_s || li.z == 0.0 {
+        return false;
+    }
+    return !transmit_g || m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN;
+}
+
+fn bsdf_eval(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
+    let frame = shading_frame(wo, ng, ns);
+    let lo = wo * frame; // transpose(frame) · wo
+    let li = wi * frame;
+    if !sides_ok(m, wo, wi, ng, lo, li) {
+        return vec3f(0.0);
+    }
+    var f = vec3f(0.0);
+    if m.kind == MAT_LAMBERTIAN {
+        f = m.base_color * INV_PI * li.z;
+    } else if HAS_PBR && m.kind == MAT_PBR {
+        f = pbr_eval(m, lo, li);
+    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
+        if m.alpha >= DELTA_ALPHA {
+            f = dielectric_eval(m, lo, li, eta_seen_from(m, wo, ng), importance) * abs(li.z);
+        }
+    } else if HAS_THIN && m.kind == MAT_THIN {
+        if m.alpha >= DELTA_ALPHA {
+            f = thin_eval(m, lo, li) * abs(li.z);
+        }
+    }
     if importance {
         f *= shading_correction(wo, wi, ng, ns);
     }
-    return f;
+    return select(vec3f(0.0), f, is_finite3(f));
 }
 
 fn bsdf_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
-    let ngf = facing(ng, wo, ng);
-    let nsf = facing(ns, wo, ng);
-    let cos_s = dot(nsf, wi);
-    if dot(ngf, wi) <= 0.0 || cos_s <= 0.0 || dot(nsf, wo) <= 0.0 {
+    let frame = shading_frame(wo, ng, ns);
+    let lo = wo * frame;
+    let li = wi * frame;
+    if !sides_ok(m, wo, wi, ng, lo, li) {
         return 0.0;
     }
-    return cos_s * INV_PI;
+    var p = 0.0;
+    if m.kind == MAT_LAMBERTIAN {
+        p = li.z * INV_PI;
+    } else if HAS_PBR && m.kind == MAT_PBR {
+        p = pbr_pdf(m, lo, li);
+    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
+        if m.alpha >= DELTA_ALPHA {
+            p = dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng));
+        }
+    } else if HAS_THIN && m.kind == MAT_THIN {
+        if m.alpha >= DELTA_ALPHA {
+            p = thin_pdf(m, lo, li);
+        }
+    }
+    return select(0.0, p, p < F32_MAX);
 }
 
-fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec2f, importance: bool) -> BsdfSample {
-    var s = BsdfSample(vec3f(0.0), vec3f(0.0), 0.0, false);
-    let ngf = facing(ng, wo, ng);
-    let nsf = facing(ns, wo, ng);
-    if dot(nsf, wo) <= 0.0 {
-        return s; // wo below the shading hemisphere: eval would be 0 for every wi
+fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importance: bool) -> BsdfSample {
+    let frame = shading_frame(wo, ng, ns);
+    let lo = wo * frame;
+    if !(lo.z > 0.0) {
+        return no_sample(); // wo below the shading hemisphere: nothing to scatter into
     }
-    let local = sample_cosine_hemisphere(u);
-    let wi = normalize(basis(nsf) * local);
-    let cos_s = dot(nsf, wi);
-    if dot(ngf, wi) <= 0.0 || cos_s <= 0.0 {
-        return s; // below the geometric surface: the path ends (shading normals are an approximation)
+    var s = no_sample();
+    if m.kind == MAT_LAMBERTIAN {
+        let li = sample_cosine_hemisphere(u.yz);
+        s = BsdfSample(li, m.base_color, li.z * INV_PI, li.z > 0.0, false);
+    } else if HAS_PBR && m.kind == MAT_PBR {
+        s = pbr_sample(m, lo, u);
+    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
+        s = dielectric_sample(m, lo, u, eta_seen_from(m, wo, ng), importance);
+    } else if HAS_THIN && m.kind == MAT_THIN {
+        s = thin_sample(m, lo, u);
     }
-    s.wi = wi;
-    s.pdf = cos_s * INV_PI;
-    s.weight = m.base_color; // (ρ/π)·cos / (cos/π)
+    if !s.ok {
+        return no_sample();
+    }
+    let li = s.wi;
+    s.wi = normalize(frame * li);
+    if !sides_ok(m, wo, s.wi, ng, lo, li) {
+        return no_sample(); // the sample crossed the geometric surface the wrong way
+    }
     if importance {
-        s.weight *= shading_correction(wo, wi, ng, ns);
+        s.weight *= shading_correction(wo, s.wi, ng, ns);
     }
-    s.ok = true;
+    if !is_finite3(s.weight) || !(s.pdf > 0.0) {
+        return no_sample();
+    }
     return s;
 }

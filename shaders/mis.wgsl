@@ -20,3 +20,18 @@ fn mis_weight(w_light: f32, w_camera: f32) -> f32 {
     }
     return 1.0 / s;
 }
+
+// The subpath's MIS quantities after sampling bs at this vertex [tech. rep. (34)-(36)]; a delta
+// lobe [(53)-(55)]: dVCM = 0 (no strategy can end here) and dVC picks up only the cosine, since
+// its forward and reverse pdfs are the same lobe probability and cancel.
+fn advance_mis(path: ptr<function, SubpathState>, m: Material, si: Interaction, wo: vec3f, bs: BsdfSample) {
+    let cos_out = abs(dot(si.ng, bs.wi));
+    if bs.delta {
+        (*path).dvcm = 0.0;
+        (*path).dvc *= mis(cos_out);
+        return;
+    }
+    let pdf_rev = bsdf_pdf(m, bs.wi, wo, si.ng, si.ns);
+    (*path).dvc = mis(cos_out / bs.pdf) * ((*path).dvc * mis(pdf_rev) + (*path).dvcm);
+    (*path).dvcm = mis(1.0 / bs.pdf);
+}

@@ -13,6 +13,18 @@ struct Material {
     kind: u32,
     emission: vec3f,
     double_sided: u32,
+    // KHR_materials_specular's dielectric f0 (min(((ior−1)/(ior+1))² · specularColor, 1) · specular).
+    spec_f0: vec3f,
+    metallic: f32,
+    // Beer–Lambert σ = −ln(attenuationColor) / attenuationDistance inside a solid dielectric.
+    sigma: vec3f,
+    // GGX α = roughness².
+    alpha: f32,
+    ior: f32,
+    // dielectric f90 = specularFactor.
+    spec_f90: f32,
+    pad0: u32,
+    pad1: u32,
 }
 
 const LIGHT_AREA: u32 = 0u;

@@ -28,17 +28,26 @@ fn rust_structs_match_naga_layout() {
 /// Every stage, composed for either normals variant, is valid WGSL that naga accepts.
 #[test]
 fn every_stage_validates() {
+    let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate"];
+    let bidir = ["generate_light", "intersect", "shade_light", "advance", "connect", "generate_camera", "shade_camera", "splat"];
     for normals in ["normals", "normals_none"] {
-        for stage in ["generate", "intersect", "shade", "advance", "shadow", "accumulate"] {
-            let path = format!("stages/{stage}");
-            let src = shader::compose(&[
-                "types", "bindings_scene", "bindings_wavefront", "bindings_control", normals, "rng", "math", "sampling", "bvh",
-                "camera", "interaction", "lights", "bsdf", &path,
-            ]);
-            let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&src)));
-            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-                .validate(&module)
-                .unwrap_or_else(|e| panic!("{stage} ({normals}): {e:?}"));
+        for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
+            for stage in stages {
+                let path = format!("stages/{stage}");
+                let mut mods = vec![
+                    "types", "bindings_scene", bindings, "bindings_control", normals, "rng", "math", "sampling", "bvh", "camera",
+                    "interaction", "lights", "microfacet", "bsdf",
+                ];
+                if bindings == "bindings_bdpt" {
+                    mods.extend(["mis", "splat", "connection"]);
+                }
+                mods.push(&path);
+                let src = shader::compose(&mods);
+                let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&src)));
+                naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+                    .validate(&module)
+                    .unwrap_or_else(|e| panic!("{stage} ({normals}): {e:?}"));
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 // chosen ∝ power), BSDF sampling and Russian roulette; continuing paths enter the next queue.
 
 override HAS_BACKGROUND: bool = false;
+override HAS_ABSORPTION: bool = false;
 
 @compute @workgroup_size(WORKGROUP)
 fn shade(@builtin(global_invocation_id) gid: vec3u) {
@@ -24,6 +25,10 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     let si = make_interaction(hit);
     let m = materials[si.material];
     let wo = -path.dir;
+    // Beer–Lambert over the segment just travelled inside a solid dielectric.
+    if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
+        path.throughput *= exp(-m.sigma * hit.t);
+    }
 
     // s = 0 in BDPT terms: the path found an emitter by itself.
     if HAS_AREA_LIGHTS && si.light != NO_LIGHT {
@@ -44,7 +49,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     // Next-event estimation.
     let u_sel = rng_next(&rng);
     let u_light = rng_next2(&rng);
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u {
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u && !is_delta_bsdf(m) {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);
@@ -70,7 +75,8 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     }
 
     // BSDF sampling continues the path.
-    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng), false);
+    let u_lobe = rng_next(&rng);
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), false);
     path.rng = rng;
     if !bs.ok {
         paths[p] = path;
@@ -95,7 +101,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     }
     path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
     path.dir = bs.wi;
-    path.pdf_dir = bs.pdf;
+    path.pdf_dir = select(bs.pdf, 0.0, bs.delta); // after a delta lobe, emission counts fully
     paths[p] = path;
     let k = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
     queue_out[k] = p;

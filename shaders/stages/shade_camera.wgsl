@@ -4,6 +4,7 @@
 // [(40)-(41)]; then samples the next direction in radiance transport [(34)-(36)].
 
 override HAS_BACKGROUND: bool = false;
+override HAS_ABSORPTION: bool = false;
 
 @compute @workgroup_size(WORKGROUP)
 fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
@@ -25,6 +26,9 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     let si = make_interaction(hit);
     let m = materials[si.material];
     let wo = -path.dir;
+    if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
+        path.beta *= exp(-m.sigma * hit.t);
+    }
     let cos_in = abs(dot(si.ng, wo));
     if !(cos_in > 0.0) {
         return;
@@ -55,7 +59,8 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     // s = 1.
     let u_sel = rng_next(&rng);
     let u_light = rng_next2(&rng);
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u {
+    let delta = is_delta_bsdf(m);
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u && !delta {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);
@@ -82,7 +87,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     }
 
     // s ≥ 2: the light subpath traced for this slot.
-    let n_lv = vertex_count[p];
+    let n_lv = select(vertex_count[p], 0u, delta); // a delta vertex cannot be connected
     for (var j = 0u; j < n_lv; j++) {
         let lv = light_vertices[p * globals.max_light_vertices + j];
         if lv.length + path.length > globals.max_depth {
@@ -116,14 +121,12 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     }
 
     // Extend.
-    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng), false);
+    let u_lobe = rng_next(&rng);
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), false);
     if !bs.ok {
         return;
     }
-    let pdf_rev = bsdf_pdf(m, bs.wi, wo, si.ng, si.ns);
-    let cos_out = abs(dot(si.ng, bs.wi));
-    path.dvc = mis(cos_out / bs.pdf) * (path.dvc * mis(pdf_rev) + path.dvcm);
-    path.dvcm = mis(1.0 / bs.pdf);
+    advance_mis(&path, m, si, wo, bs);
     path.beta *= bs.weight;
     if path.length >= globals.rr_depth {
         let q = max(0.0, 1.0 - max3(path.beta));

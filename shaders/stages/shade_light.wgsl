@@ -1,3 +1,5 @@
+override HAS_ABSORPTION: bool = false;
+
 // shade_light: a light subpath vertex. Completes the MIS quantities for the hit [tech. rep.
 // (31)-(33)], stores the vertex for BDPT, connects it to the camera (t = 1, a splat), and
 // samples the next direction in importance transport [(34)-(36)].
@@ -16,6 +18,9 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
     let si = make_interaction(hit);
     let m = materials[si.material];
     let wo = -path.dir;
+    if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
+        path.beta *= exp(-m.sigma * hit.t);
+    }
     let cos_in = abs(dot(si.ng, wo));
     if !(cos_in > 0.0) {
         return;
@@ -26,26 +31,25 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
     path.dvcm /= mis(cos_in);
     path.dvc /= mis(cos_in);
     let k = path.length;
-    if BDPT && k + 1u <= globals.max_depth && k <= globals.max_light_vertices {
+    let delta = is_delta_bsdf(m);
+    if BDPT && !delta && k + 1u <= globals.max_depth && k <= globals.max_light_vertices {
         light_vertices[p * globals.max_light_vertices + k - 1u] =
             LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err));
         vertex_count[p] = k;
     }
-    if k <= globals.max_depth {
+    if !delta && k <= globals.max_depth {
         connect_to_camera(path, si, m, wo);
     }
     if k + 1u > globals.max_depth {
         return;
     }
     var rng = path.rng;
-    let bs = bsdf_sample(m, wo, si.ng, si.ns, rng_next2(&rng), true);
+    let u_lobe = rng_next(&rng);
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), true);
     if !bs.ok {
         return;
     }
-    let pdf_rev = bsdf_pdf(m, bs.wi, wo, si.ng, si.ns);
-    let cos_out = abs(dot(si.ng, bs.wi));
-    path.dvc = mis(cos_out / bs.pdf) * (path.dvc * mis(pdf_rev) + path.dvcm);
-    path.dvcm = mis(1.0 / bs.pdf);
+    advance_mis(&path, m, si, wo, bs);
     path.beta *= bs.weight;
     if k >= globals.rr_depth {
         let q = max(0.0, 1.0 - max3(path.beta));

@@ -11,6 +11,14 @@ pub struct Material {
     pub kind: u32,
     pub emission: [f32; 3],
     pub double_sided: u32,
+    pub spec_f0: [f32; 3],
+    pub metallic: f32,
+    pub sigma: [f32; 3],
+    pub alpha: f32,
+    pub ior: f32,
+    pub spec_f90: f32,
+    pub pad0: u32,
+    pub pad1: u32,
 }
 
 pub const LIGHT_AREA: u32 = 0;
@@ -192,7 +200,7 @@ macro_rules! layout_of {
 pub fn shared_layouts() -> Vec<LayoutEntry> {
     vec![
         layout_of!(BvhNode, "BvhNode", [lo, left_or_first, hi, count]),
-        layout_of!(Material, "Material", [base_color, kind, emission, double_sided]),
+        layout_of!(Material, "Material", [base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, pad0, pad1]),
         layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad]),
         layout_of!(AliasEntry, "AliasEntry", [q, alias_index]),
         layout_of!(

@@ -23,6 +23,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "camera",
     "interaction",
     "lights",
+    "microfacet",
     "bsdf",
     "mis",
     "splat",

@@ -60,6 +60,25 @@ pub(crate) fn storage_buffer<T: bytemuck::Pod + Default>(device: &wgpu::Device, 
     })
 }
 
+/// The GPU record of a material: glTF's parameters turned into what the BSDFs use.
+pub fn gpu_material(m: &crate::scene::Material) -> layout::Material {
+    let r0 = ((m.ior - 1.0) / (m.ior + 1.0)).powi(2);
+    layout::Material {
+        base_color: m.base_color.into(),
+        kind: m.kind as u32,
+        emission: m.emission.into(),
+        double_sided: m.double_sided as u32,
+        spec_f0: ((r0 * m.specular_color).min(Vec3::ONE) * m.specular).into(),
+        metallic: m.metallic,
+        sigma: m.sigma.into(),
+        alpha: m.roughness * m.roughness,
+        ior: m.ior,
+        spec_f90: m.specular,
+        pad0: 0,
+        pad1: 0,
+    }
+}
+
 impl SceneGpu {
     pub fn new(gpu: &Gpu, scene: &Scene) -> Result<SceneGpu> {
         Self::build(gpu, scene, false)
@@ -73,6 +92,10 @@ impl SceneGpu {
         if general {
             features = Features {
                 lambertian: true,
+                pbr: true,
+                dielectric: true,
+                thin_dielectric: true,
+                absorption: true,
                 area_lights: true,
                 point_lights: true,
                 directional_lights: true,
@@ -148,16 +171,7 @@ impl SceneGpu {
                 verts.push([tri[k].x, tri[k].y, tri[k].z, w[k]]);
             }
         }
-        let materials: Vec<layout::Material> = scene
-            .materials
-            .iter()
-            .map(|m| layout::Material {
-                base_color: m.base_color.into(),
-                kind: m.kind as u32,
-                emission: m.emission.into(),
-                double_sided: m.double_sided as u32,
-            })
-            .collect();
+        let materials: Vec<layout::Material> = scene.materials.iter().map(gpu_material).collect();
         let none = wgpu::BufferUsages::empty();
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
@@ -214,6 +228,10 @@ impl SceneGpu {
             ("HAS_DIRECTIONAL_LIGHTS", b(self.features.directional_lights)),
             ("HAS_BACKGROUND", b(self.features.background)),
             ("THIN_LENS", b(self.features.thin_lens)),
+            ("HAS_PBR", b(self.features.pbr)),
+            ("HAS_DIELECTRIC", b(self.features.dielectric)),
+            ("HAS_THIN", b(self.features.thin_dielectric)),
+            ("HAS_ABSORPTION", b(self.features.absorption)),
         ]
     }
 

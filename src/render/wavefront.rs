@@ -224,7 +224,7 @@ impl Renderer {
                 mods.push("bindings_control");
             }
             mods.extend(&feature_modules);
-            mods.extend(["rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "bsdf"]);
+            mods.extend(["rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
                 mods.extend(["mis", "splat", "connection"]);
             }

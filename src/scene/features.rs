@@ -6,6 +6,11 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Features {
     pub lambertian: bool,
+    pub pbr: bool,
+    pub dielectric: bool,
+    pub thin_dielectric: bool,
+    /// A solid dielectric with Beer–Lambert attenuation.
+    pub absorption: bool,
     pub area_lights: bool,
     pub point_lights: bool,
     pub directional_lights: bool,
@@ -18,6 +23,10 @@ impl Features {
     pub fn of(scene: &Scene) -> Features {
         Features {
             lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
+            pbr: scene.materials.iter().any(|m| m.kind == MaterialKind::Pbr),
+            dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric),
+            thin_dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::ThinDielectric),
+            absorption: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric && m.sigma.max_element() > 0.0),
             area_lights: scene.emissive_triangle_count() > 0,
             point_lights: !scene.point_lights.is_empty(),
             directional_lights: !scene.directional_lights.is_empty(),
@@ -42,6 +51,10 @@ impl fmt::Display for Features {
             }
         };
         push(self.lambertian, "material:lambertian");
+        push(self.pbr, "material:ggx-metal/dielectric");
+        push(self.dielectric, "material:glass");
+        push(self.thin_dielectric, "material:thin-glass");
+        push(self.absorption, "volume:absorption");
         push(self.area_lights, "light:area");
         push(self.point_lights, "light:point");
         push(self.directional_lights, "light:directional");

@@ -151,8 +151,8 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     }
     if used_default {
         // glTF's default material is metallic 1, roughness 1 (a rough white metal).
-        warnings.add("glTF default material (metallic 1) rendered as Lambertian until metals land");
-        scene.materials.push(Material::lambertian("default", Vec3::ONE));
+        // glTF's default material: metallic 1, roughness 1, baseColor 1 (a rough white metal).
+        scene.materials.push(Material::metal("default", Vec3::ONE, 1.0));
     }
     if dropped > 0 {
         warnings.add(&format!("{dropped} degenerate triangles (dropped)"));
@@ -184,39 +184,78 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings) -> Vec<Material> {
             let name = m.name().map(str::to_string).unwrap_or_else(|| format!("material {}", m.index().unwrap_or(0)));
             let pbr = m.pbr_metallic_roughness();
             let bc = pbr.base_color_factor();
+            let base_color = Vec3::new(bc[0], bc[1], bc[2]).clamp(Vec3::ZERO, Vec3::ONE);
             let strength = m.emissive_strength().unwrap_or(1.0);
-            let emission = Vec3::from(m.emissive_factor()) * strength;
-            let specular = m.specular().map(|s| s.specular_factor()).unwrap_or(1.0);
+            let emission = (Vec3::from(m.emissive_factor()) * strength).max(Vec3::ZERO);
+            let (specular, specular_color) = m
+                .specular()
+                .map(|s| (s.specular_factor(), Vec3::from(s.specular_color_factor())))
+                .unwrap_or((1.0, Vec3::ONE));
+            let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
+            let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
+            let ior = m.ior().unwrap_or(1.5);
             let mut unsupported = Vec::new();
-            if pbr.metallic_factor() > 0.0 {
-                unsupported.push("metallic > 0");
-            } else if specular > 0.0 {
-                unsupported.push("specular layer (KHR_materials_specular factor > 0)");
-            }
-            if m.transmission().is_some() {
-                unsupported.push("KHR_materials_transmission");
-            }
-            if pbr.base_color_texture().is_some() {
-                unsupported.push("baseColorTexture");
-            }
-            if m.emissive_texture().is_some() {
-                unsupported.push("emissiveTexture");
-            }
-            if m.normal_texture().is_some() {
-                unsupported.push("normalTexture");
+            let mut sigma = Vec3::ZERO;
+            let kind = match m.transmission() {
+                Some(t) if t.transmission_factor() > 0.0 => {
+                    if t.transmission_factor() < 1.0 {
+                        unsupported.push("transmissionFactor < 1 (rendered fully transmissive)");
+                    }
+                    if t.transmission_texture().is_some() {
+                        unsupported.push("transmissionTexture");
+                    }
+                    if metallic > 0.0 {
+                        unsupported.push("metallic > 0 with transmission (rendered as a dielectric)");
+                    }
+                    match m.volume() {
+                        Some(v) if v.thickness_factor() > 0.0 => {
+                            let c = Vec3::from(v.attenuation_color());
+                            let d = v.attenuation_distance();
+                            if d.is_finite() && d > 0.0 {
+                                // σ = −ln(c) / d, capped so that black stays finite (exp(−σt) → 0).
+                                sigma = Vec3::new(-c.x.max(1e-30).ln(), -c.y.max(1e-30).ln(), -c.z.max(1e-30).ln()) / d;
+                                sigma = sigma.clamp(Vec3::ZERO, Vec3::splat(1e20));
+                            }
+                            MaterialKind::Dielectric
+                        }
+                        _ => MaterialKind::ThinDielectric,
+                    }
+                }
+                _ if metallic == 0.0 && specular == 0.0 => MaterialKind::Lambertian,
+                _ => MaterialKind::Pbr,
+            };
+            for (tex, what) in [
+                (pbr.base_color_texture().is_some(), "baseColorTexture"),
+                (pbr.metallic_roughness_texture().is_some(), "metallicRoughnessTexture"),
+                (m.emissive_texture().is_some(), "emissiveTexture"),
+                (m.normal_texture().is_some(), "normalTexture"),
+                (m.occlusion_texture().is_some(), "occlusionTexture (ignored by a path tracer)"),
+            ] {
+                if tex {
+                    unsupported.push(what);
+                }
             }
             if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
                 unsupported.push("alphaMode (rendered opaque)");
             }
             for u in unsupported {
-                w.add(&format!("{u} in material '{name}' (rendered as Lambertian with its baseColor)"));
+                w.add(&format!("{u} in material '{name}' (not yet supported)"));
+            }
+            if !(ior >= 1.0 && ior.is_finite()) {
+                w.add(&format!("ior {ior} in material '{name}' (clamped to 1)"));
             }
             Material {
                 name,
-                kind: MaterialKind::Lambertian,
-                base_color: Vec3::new(bc[0], bc[1], bc[2]).clamp(Vec3::ZERO, Vec3::ONE),
-                emission: emission.max(Vec3::ZERO),
+                kind,
+                base_color,
+                emission,
                 double_sided: m.double_sided(),
+                metallic,
+                roughness,
+                ior: if ior.is_finite() { ior.max(1.0) } else { 1.5 },
+                specular: specular.clamp(0.0, 1.0),
+                specular_color: specular_color.max(Vec3::ZERO),
+                sigma,
             }
         })
         .collect()

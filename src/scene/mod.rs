@@ -28,22 +28,39 @@ impl SceneError {
     }
 }
 
-/// Material model kinds; issue 4 adds the rest of scene-semantics.md.
+/// Material models of scene-semantics.md (the GPU's `MAT_*` in shaders/bsdf.wgsl).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MaterialKind {
+    /// metallic 0 and `KHR_materials_specular` factor 0: exactly Lambertian.
     Lambertian = 0,
+    /// glTF's metal/dielectric mix: GGX specular (Schlick Fresnel) over a Lambertian base.
+    Pbr = 1,
+    /// `KHR_materials_transmission` + `KHR_materials_volume`: a solid, refracting dielectric.
+    Dielectric = 2,
+    /// Transmission without volume: a thin wall.
+    ThinDielectric = 3,
 }
 
 #[derive(Clone, Debug)]
 pub struct Material {
     pub name: String,
     pub kind: MaterialKind,
-    /// Linear RGB albedo (`baseColorFactor`).
+    /// Linear RGB `baseColorFactor`.
     pub base_color: Vec3,
     /// Radiance L_e (W·sr⁻¹·m⁻²), already multiplied by `KHR_materials_emissive_strength`.
     pub emission: Vec3,
     /// Emits from both faces (glTF `doubleSided`).
     pub double_sided: bool,
+    pub metallic: f32,
+    /// Perceptual roughness; GGX α = roughness².
+    pub roughness: f32,
+    /// `KHR_materials_ior` (default 1.5).
+    pub ior: f32,
+    /// `KHR_materials_specular` factor and colour (defaults 1 and white).
+    pub specular: f32,
+    pub specular_color: Vec3,
+    /// Beer–Lambert σ per channel inside a solid dielectric (`KHR_materials_volume`).
+    pub sigma: Vec3,
 }
 
 impl Material {
@@ -54,6 +71,32 @@ impl Material {
             base_color,
             emission: Vec3::ZERO,
             double_sided: false,
+            metallic: 0.0,
+            roughness: 1.0,
+            ior: 1.5,
+            specular: 0.0,
+            specular_color: Vec3::ONE,
+            sigma: Vec3::ZERO,
+        }
+    }
+
+    /// GGX conductor (metallic 1), F0 = baseColor.
+    pub fn metal(name: &str, base_color: Vec3, roughness: f32) -> Self {
+        Material { kind: MaterialKind::Pbr, metallic: 1.0, roughness, specular: 1.0, ..Material::lambertian(name, base_color) }
+    }
+
+    /// Opaque dielectric: GGX specular layer (ior 1.5) over a Lambertian base.
+    pub fn plastic(name: &str, base_color: Vec3, roughness: f32) -> Self {
+        Material { kind: MaterialKind::Pbr, roughness, specular: 1.0, ..Material::lambertian(name, base_color) }
+    }
+
+    pub fn glass(name: &str, ior: f32, roughness: f32, thin: bool) -> Self {
+        Material {
+            kind: if thin { MaterialKind::ThinDielectric } else { MaterialKind::Dielectric },
+            roughness,
+            ior,
+            specular: 1.0,
+            ..Material::lambertian(name, Vec3::ONE)
         }
     }
     pub fn emissive(mut self, emission: Vec3, double_sided: bool) -> Self {
