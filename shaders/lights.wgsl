@@ -5,6 +5,16 @@ override HAS_AREA_LIGHTS: bool = true;
 override HAS_POINT_LIGHTS: bool = true;
 override HAS_DIRECTIONAL_LIGHTS: bool = true;
 
+// Walker–Vose alias table: O(1) choice of light i with probability pmf_i.
+fn sample_alias(u: f32, n: u32) -> u32 {
+    let x = u * f32(n);
+    let i = min(u32(x), n - 1u);
+    let up = min(x - f32(i), 0.99999994);
+    let e = light_alias[i];
+    return select(e.alias_index, i, up < e.q);
+}
+
+
 struct LightSample {
     p: vec3f,       // point on the light
     n: vec3f,       // light's surface normal (0 for point lights)

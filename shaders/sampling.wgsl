@@ -38,11 +38,3 @@ fn sample_uniform_triangle(u: vec2f) -> vec2f {
     return vec2f(b1, 1.0 - b0 - b1);
 }
 
-// Walker–Vose alias table: O(1) choice of light i with probability pmf_i.
-fn sample_alias(u: f32, n: u32) -> u32 {
-    let x = u * f32(n);
-    let i = min(u32(x), n - 1u);
-    let up = min(x - f32(i), 0.99999994);
-    let e = light_alias[i];
-    return select(e.alias_index, i, up < e.q);
-}

@@ -4,7 +4,9 @@ use duality::gpu::{layout::shared_layouts, shader};
 
 #[test]
 fn rust_structs_match_naga_layout() {
-    let src = shader::compose(&["types", "bindings_scene", "normals_none", "math", "bvh", "tests/trace_rays"]);
+    let src = shader::compose(&[
+        "types", "bindings_scene", "normals_none", "math", "bvh", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe",
+    ]);
     let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
     let mut layouter = naga::proc::Layouter::default();
     layouter.update(module.to_ctx()).expect("layout");

@@ -171,6 +171,33 @@ pub struct TestRay {
     pub any_hit: u32,
 }
 
+/// BSDF test-kernel query and result (shaders/tests/bsdf_probe.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct BsdfQuery {
+    pub wo: [f32; 3],
+    pub mode: u32,
+    pub wi: [f32; 3],
+    pub importance: u32,
+    pub u: [f32; 3],
+    pub pad0: u32,
+    pub ng: [f32; 3],
+    pub pad1: u32,
+    pub ns: [f32; 3],
+    pub pad2: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct BsdfResult {
+    pub wi: [f32; 3],
+    pub pdf: f32,
+    pub weight: [f32; 3],
+    pub flags: u32,
+    pub f: [f32; 3],
+    pub pdf_eval: f32,
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct FilmPixel {
@@ -225,5 +252,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(ShadowRay, "ShadowRay", [origin, t_max, dir, path, contrib, pad]),
         layout_of!(FilmPixel, "FilmPixel", [sum, sum_sq]),
         layout_of!(TestRay, "TestRay", [o, t_max, d, any_hit]),
+        layout_of!(BsdfQuery, "BsdfQuery", [wo, mode, wi, importance, u, pad0, ng, pad1, ns, pad2]),
+        layout_of!(BsdfResult, "BsdfResult", [wi, pdf, weight, flags, f, pdf_eval]),
     ]
 }

@@ -41,6 +41,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "stages/shade_camera",
     "stages/splat",
     "tests/trace_rays",
+    "tests/bsdf_probe",
 ];
 
 pub fn module(name: &str) -> &'static str {

@@ -8,6 +8,7 @@ mod wavefront;
 
 pub use profiler::StageTimes;
 pub use scene_gpu::SceneGpu;
+pub use scene_gpu::gpu_material as scene_gpu_material;
 pub use wavefront::Renderer;
 
 use std::fmt;

@@ -2,7 +2,7 @@
 //! (shaders/tests/trace_rays.wgsl: a test entry point over the library function).
 
 use super::scene_gpu::{bind_all, storage_buffer, SceneGpu};
-use crate::gpu::layout::{Globals, Hit, TestRay, WORKGROUP};
+use crate::gpu::layout::{self, BsdfQuery, BsdfResult, Globals, Hit, TestRay, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
 use anyhow::Result;
 
@@ -59,4 +59,53 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
     }
     gpu.queue.submit([enc.finish()]);
     readback::read(device, &gpu.queue, &hit_buf, rays.len())
+}
+
+/// Runs BSDF queries for one material through the renderer's WGSL BSDF (shaders/bsdf.wgsl), in
+/// dispatches of at most 4M queries.
+pub fn bsdf_queries(gpu: &Gpu, material: &layout::Material, queries: &[BsdfQuery]) -> Result<Vec<BsdfResult>> {
+    let device = &gpu.device;
+    let src = shader::compose(&["types", "math", "sampling", "microfacet", "bsdf", "tests/bsdf_probe"]);
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("bsdf probe"),
+        entries: &[0u32, 1, 2].map(|b| wgpu::BindGroupLayoutEntry {
+            binding: b,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: b < 2 },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }),
+    });
+    let pipeline = gpu.checked("building bsdf_probe", || {
+        let module = shader::create_module(device, "bsdf_probe", &src);
+        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: None, bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("bsdf_probe"),
+            layout: Some(&pl),
+            module: &module,
+            entry_point: Some("bsdf_probe"),
+            compilation_options: Default::default(),
+            cache: None,
+        })
+    })?;
+    let mat = storage_buffer(device, "probe material", std::slice::from_ref(material), wgpu::BufferUsages::empty());
+    let mut out = Vec::with_capacity(queries.len());
+    for chunk in queries.chunks(1 << 22) {
+        let q = storage_buffer(device, "bsdf queries", chunk, wgpu::BufferUsages::empty());
+        let r = storage_buffer(device, "bsdf results", &vec![BsdfResult::default(); chunk.len()], wgpu::BufferUsages::empty());
+        let group = bind_all(device, "bsdf probe", &layout, &[&mat, &q, &r]);
+        let mut enc = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups((chunk.len() as u32).div_ceil(WORKGROUP), 1, 1);
+        }
+        gpu.queue.submit([enc.finish()]);
+        out.extend(readback::read::<BsdfResult>(device, &gpu.queue, &r, chunk.len())?);
+    }
+    Ok(out)
 }
