@@ -20,6 +20,9 @@ use anyhow::{bail, Context, Result};
 use std::collections::HashMap;
 
 const PARAM_SLOTS: u32 = 64;
+/// Bounces encoded before the host checks whether any path is still alive: paths rarely live
+/// long under Russian roulette, and every encoded bounce costs four dispatches even when empty.
+const BOUNCES_PER_CHECK: usize = 8;
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
 fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
@@ -56,6 +59,7 @@ pub struct Renderer {
     film: wgpu::Buffer,
     stats: wgpu::Buffer,
     args: wgpu::Buffer,
+    counters: wgpu::Buffer,
     strategy_film: wgpu::Buffer,
     strategy_images: u32,
     /// Samples per pixel accumulated so far.
@@ -291,6 +295,7 @@ impl Renderer {
             film,
             stats,
             args,
+            counters,
             strategy_film,
             strategy_images,
             samples: 0,
@@ -351,26 +356,45 @@ impl Renderer {
     }
 
     /// Encodes one batch: a sample for pixels batch_start .. batch_start + batch_size.
-    fn encode_batch(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32, size: u32) {
+    fn encode_batch(&mut self, enc: &mut wgpu::CommandEncoder, pending: &mut Vec<(u32, BatchParams)>, params_offset: u32, size: u32) {
         let groups = size.div_ceil(WORKGROUP);
         match self.settings.integrator {
             Integrator::Pt => {
-                self.subpaths(enc, params_offset, groups, "generate", "shade", "shadow");
+                self.subpaths(enc, pending, params_offset, groups, "generate", "shade", "shadow");
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
             }
-            Integrator::Lt => self.subpaths(enc, params_offset, groups, "generate_light", "shade_light", "connect"),
+            Integrator::Lt => self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect"),
             Integrator::Bdpt => {
-                self.subpaths(enc, params_offset, groups, "generate_light", "shade_light", "connect");
-                self.subpaths(enc, params_offset, groups, "generate_camera", "shade_camera", "connect");
+                self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect");
+                self.subpaths(enc, pending, params_offset, groups, "generate_camera", "shade_camera", "connect");
             }
         }
     }
 
     /// One subpath per slot, traced bounce by bounce: generate, then (intersect, shade, advance,
-    /// trace the shade's shadow/connection rays) until the depth bound.
-    fn subpaths(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32, groups: u32, generate: &'static str, shade: &'static str, shadow: &'static str) {
+    /// trace the shade's shadow/connection rays) until the depth bound. Past BOUNCES_PER_CHECK
+    /// bounces the work so far is submitted and the host reads the ray queue's length: once no
+    /// path is alive, the remaining (empty) bounces are not encoded at all.
+    #[allow(clippy::too_many_arguments)]
+    fn subpaths(
+        &mut self,
+        enc: &mut wgpu::CommandEncoder,
+        pending: &mut Vec<(u32, BatchParams)>,
+        params_offset: u32,
+        groups: u32,
+        generate: &'static str,
+        shade: &'static str,
+        shadow: &'static str,
+    ) {
         self.stage(enc, generate, 0, params_offset, Dispatch::Direct(groups));
         for bounce in 0..=self.settings.max_depth as usize {
+            if bounce > 0 && bounce % BOUNCES_PER_CHECK == 0 {
+                let done = std::mem::replace(enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
+                self.submit(done, pending);
+                if self.rays_queued() == Some(0) {
+                    return;
+                }
+            }
             let parity = bounce % 2;
             self.stage(enc, "intersect", parity, params_offset, Dispatch::Indirect(0));
             self.stage(enc, shade, parity, params_offset, Dispatch::Indirect(0));
@@ -379,22 +403,31 @@ impl Renderer {
         }
     }
 
+    /// Paths waiting for the next bounce (after the submitted work completes); None if the
+    /// readback failed (then every bounce is encoded, as if some were alive).
+    fn rays_queued(&self) -> Option<u32> {
+        readback::read::<u32>(&self.device, &self.queue, &self.counters, 1).ok().map(|v| v[0])
+    }
+
     /// Renders `count` more samples per pixel and submits them (does not wait).
     pub fn render_samples(&mut self, count: u32) {
         let pixels = self.pixels();
-        let mut pending: Vec<BatchParams> = Vec::new();
+        let mut pending: Vec<(u32, BatchParams)> = Vec::new();
+        let mut next_slot = 0u32;
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") });
         for _ in 0..count {
             let mut start = 0;
             while start < pixels {
                 let size = self.batch_size.min(pixels - start);
-                let slot = pending.len() as u32;
-                pending.push(BatchParams { batch_start: start, batch_size: size, sample_index: self.samples, pad: 0 });
-                self.encode_batch(&mut enc, slot * self.params_stride as u32, size);
+                let slot = next_slot;
+                next_slot += 1;
+                pending.push((slot, BatchParams { batch_start: start, batch_size: size, sample_index: self.samples, pad: 0 }));
+                self.encode_batch(&mut enc, &mut pending, slot * self.params_stride as u32, size);
                 start += size;
-                if pending.len() as u32 == PARAM_SLOTS {
-                    self.submit(enc, &mut pending);
-                    enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") });
+                if next_slot == PARAM_SLOTS {
+                    let done = std::mem::replace(&mut enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
+                    self.submit(done, &mut pending);
+                    next_slot = 0;
                 }
             }
             if self.settings.integrator != Integrator::Pt {
@@ -402,14 +435,14 @@ impl Renderer {
             }
             self.samples += 1;
         }
-        if !pending.is_empty() {
-            self.submit(enc, &mut pending);
-        }
+        self.submit(enc, &mut pending);
     }
 
-    fn submit(&mut self, mut enc: wgpu::CommandEncoder, pending: &mut Vec<BatchParams>) {
-        for (i, p) in pending.iter().enumerate() {
-            self.queue.write_buffer(&self.params, i as u64 * self.params_stride, bytemuck::bytes_of(p));
+    /// Writes the pending batch parameters (ordered before this submission's commands) and
+    /// submits. A slot is reused only after a submission, so no submitted command sees it change.
+    fn submit(&mut self, mut enc: wgpu::CommandEncoder, pending: &mut Vec<(u32, BatchParams)>) {
+        for (slot, p) in pending.iter() {
+            self.queue.write_buffer(&self.params, *slot as u64 * self.params_stride, bytemuck::bytes_of(p));
         }
         pending.clear();
         if let Some(p) = &self.profiler {
