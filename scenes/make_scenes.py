@@ -41,6 +41,49 @@ class Builder:
         self.materials.append(m)
         return len(self.materials) - 1
 
+    def pbr_material(self, name, base, metallic, roughness, specular=None):
+        m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0],
+                                                     "metallicFactor": metallic, "roughnessFactor": roughness}}
+        if specular is not None:
+            m["extensions"] = {"KHR_materials_specular": {"specularFactor": specular}}
+            self.extensions_used.add("KHR_materials_specular")
+        self.materials.append(m)
+        return len(self.materials) - 1
+
+    def glass_material(self, name, ior=1.5, roughness=0.0, thin=False, base=(1.0, 1.0, 1.0), attenuation=None):
+        ext = {"KHR_materials_transmission": {"transmissionFactor": 1.0}, "KHR_materials_ior": {"ior": ior}}
+        if not thin:
+            vol = {"thicknessFactor": 1.0}
+            if attenuation is not None:
+                vol["attenuationColor"] = list(attenuation[0])
+                vol["attenuationDistance"] = attenuation[1]
+            ext["KHR_materials_volume"] = vol
+        self.extensions_used.update(ext.keys())
+        self.materials.append({"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(base) + [1.0],
+                               "metallicFactor": 0.0, "roughnessFactor": roughness}, "extensions": ext})
+        return len(self.materials) - 1
+
+    def sphere(self, name, centre, radius, material, n_lat=24, n_lon=48):
+        """UV sphere with outward winding and NORMALs (smooth shading)."""
+        pos, nrm, idx = [], [], []
+        for i in range(n_lat + 1):
+            th = math.pi * i / n_lat
+            for j in range(n_lon + 1):
+                ph = 2 * math.pi * j / n_lon
+                n = (math.sin(th) * math.cos(ph), math.cos(th), -math.sin(th) * math.sin(ph))
+                nrm.append(n)
+                pos.append(tuple(c + radius * d for c, d in zip(centre, n)))
+        for i in range(n_lat):
+            for j in range(n_lon):
+                a = i * (n_lon + 1) + j
+                b = a + n_lon + 1
+                if i != 0:
+                    idx.extend([a, b, a + 1])
+                if i != n_lat - 1:
+                    idx.extend([a + 1, b, b + 1])
+        self.meshes.append((name, pos, idx, material, nrm))
+        self.nodes.append({"name": name, "mesh": len(self.meshes) - 1})
+
     def mesh(self, name, quads, material):
         """quads: list of 4-corner lists, counter-clockwise seen from the side the normal points to."""
         pos, idx = [], []
@@ -48,7 +91,7 @@ class Builder:
             base = len(pos)
             pos.extend(q)
             idx.extend([base, base + 1, base + 2, base, base + 2, base + 3])
-        self.meshes.append((name, pos, idx, material))
+        self.meshes.append((name, pos, idx, material, None))
         self.nodes.append({"name": name, "mesh": len(self.meshes) - 1})
 
     def camera(self, name, position, target, yfov_deg):
@@ -85,7 +128,15 @@ class Builder:
         os.makedirs(out_dir, exist_ok=True)
         blob = bytearray()
         buffer_views, accessors, meshes = [], [], []
-        for (mname, pos, idx, mat) in self.meshes:
+        for (mname, pos, idx, mat, nrm) in self.meshes:
+            attributes = {}
+            if nrm is not None:
+                n_off = len(blob)
+                for n in nrm:
+                    blob += struct.pack("<3f", *n)
+                buffer_views.append({"buffer": 0, "byteOffset": n_off, "byteLength": len(blob) - n_off, "target": 34962})
+                accessors.append({"bufferView": len(buffer_views) - 1, "componentType": 5126, "count": len(nrm), "type": "VEC3"})
+                attributes["NORMAL"] = len(accessors) - 1
             p_off = len(blob)
             for p in pos:
                 blob += struct.pack("<3f", *p)
@@ -101,7 +152,8 @@ class Builder:
             accessors.append({"bufferView": len(buffer_views) - 2, "componentType": 5126, "count": len(pos),
                               "type": "VEC3", "min": lo, "max": hi})
             accessors.append({"bufferView": len(buffer_views) - 1, "componentType": 5125, "count": len(idx), "type": "SCALAR"})
-            meshes.append({"name": mname, "primitives": [{"attributes": {"POSITION": len(accessors) - 2},
+            attributes["POSITION"] = len(accessors) - 2
+            meshes.append({"name": mname, "primitives": [{"attributes": attributes,
                                                           "indices": len(accessors) - 1, "material": mat, "mode": 4}]})
         doc = {
             "asset": {"version": "2.0", "generator": "duality scenes/make_scenes.py"},
@@ -265,7 +317,64 @@ def sun_courtyard():
     b.write("sun-courtyard")
 
 
-SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard}
+def glass_sphere(area=False):
+    """The seed's case: a glass sphere (ior 1.5) on a diffuse plane under a point light, seen by
+    a pinhole camera. Path tracing misses the caustic, light tracing cannot show the sphere;
+    BDPT has both. With area=True the point light becomes a small quad of the same power."""
+    b = Builder()
+    white = b.material("plane", (0.8, 0.8, 0.8))
+    glass = b.glass_material("glass", ior=1.5)
+    b.mesh("plane", [[(-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3)]], white)
+    b.sphere("sphere", (0.0, 0.5, 0.0), 0.5, glass, 32, 64)
+    pos, intensity = (0.6, 2.2, 0.4), 8.0
+    if area:
+        s = 0.1  # half size: a 0.2 m quad, facing down; Le = I / A gives the same on-axis intensity
+        le = intensity / (4 * s * s)
+        light = b.material("light", (0.0, 0.0, 0.0), emission=(le, le, le))
+        x, y, z = pos
+        b.mesh("light", [[(x - s, y, z - s), (x + s, y, z - s), (x + s, y, z + s), (x - s, y, z + s)]], light)
+    else:
+        b.point_light("point", pos, (1.0, 1.0, 1.0), intensity)
+    b.camera("camera", (0.0, 1.6, 3.2), (0.0, 0.35, 0.0), 40.0)
+    b.write("glass-sphere-area" if area else "glass-sphere")
+
+
+def cornell_spheres():
+    """A Cornell box with a glass sphere and a mirror sphere instead of the boxes."""
+    b = Builder()
+    cornell_walls(b, boxes=False)
+    ceiling_light(b, -0.065, 0.065, -0.0525, 0.0525, H - 0.001, (17.0, 12.0, 4.0))
+    glass = b.glass_material("glass", ior=1.5)
+    mirror = b.pbr_material("mirror", (0.95, 0.95, 0.95), 1.0, 0.0)
+    b.sphere("glass_sphere", (0.12, 0.1, 0.08), 0.1, glass)
+    b.sphere("mirror_sphere", (-0.1, 0.1, -0.1), 0.1, mirror)
+    b.write("cornell-spheres")
+
+
+def veach_mis():
+    """Veach's MIS scene (thesis fig. 9.2): four glossy metal plates, rough to smooth, lit by
+    four spherical lights of very different sizes and equal power."""
+    b = Builder()
+    floor = b.material("floor", (0.4, 0.4, 0.4))
+    b.mesh("floor", [[(-4, -1.2, -3), (-4, -1.2, 3), (4, -1.2, 3), (4, -1.2, -3)],
+                     [(-4, -1.2, -3), (4, -1.2, -3), (4, 4, -3), (-4, 4, -3)]], floor)
+    for k, rough in enumerate([0.5, 0.3, 0.15, 0.05]):
+        z = -1.2 + 0.55 * k
+        y = -0.2 + 0.28 * k
+        tilt = 0.32 - 0.09 * k  # plates face the camera and the lights
+        m = b.pbr_material("plate%d" % k, (0.9, 0.9, 0.9), 1.0, rough)
+        hw, hd = 1.6, 0.22
+        b.mesh("plate%d" % k, [[(-hw, y - tilt * hd, z - hd), (-hw, y + tilt * hd, z + hd), (hw, y + tilt * hd, z + hd), (hw, y - tilt * hd, z - hd)]], m)
+    for k, r in enumerate([0.03, 0.1, 0.3, 0.9][::-1]):
+        le = 0.8 / (r * r)  # equal power: Φ ∝ Le · r²
+        light = b.material("light%d" % k, (0.0, 0.0, 0.0), emission=(le, le, le))
+        b.sphere("light%d" % k, (-2.4 + 1.6 * k, 1.9, -2.0), r, light, 12, 24)
+    b.camera("camera", (0.0, 1.4, 4.5), (0.0, 0.0, -0.8), 38.0)
+    b.write("veach-mis")
+
+
+SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard, "glass-sphere": glass_sphere,
+          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

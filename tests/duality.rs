@@ -86,3 +86,56 @@ fn power_heuristic_gives_the_same_image() {
     common::assert_finite(&b, &s);
     common::assert_same_measurement(&a, &b, 4, 3.0 * 37.0, "BDPT balance vs power");
 }
+
+fn compare(scene: &duality::scene::Scene, what: &str, block: u32, pairs: &[(Integrator, u32)]) {
+    let gpu = common::gpu();
+    let films: Vec<_> = pairs
+        .iter()
+        .enumerate()
+        .map(|(i, &(int, n))| {
+            let (f, s) = common::render(&gpu, scene, settings(int, 40 + i as u32), n);
+            common::assert_finite(&f, &s);
+            assert_eq!(s.overflows, 0);
+            f
+        })
+        .collect();
+    let blocks = (24 / block) * (24 / block) + 1;
+    let tests = 3.0 * blocks as f64 * (pairs.len() * (pairs.len() - 1) / 2) as f64;
+    for i in 0..films.len() {
+        for j in i + 1..films.len() {
+            common::assert_same_measurement(&films[i], &films[j], block, tests, &format!("{what}: {} vs {}", pairs[i].0, pairs[j].0));
+        }
+    }
+}
+
+/// Glossy and rough-transmissive materials (no delta lobe, so light tracing sees them too):
+/// a rough metal, a rough glass and a glossy plastic sphere in the Cornell box.
+#[test]
+fn glossy_materials_pt_lt_bdpt_agree() {
+    use duality::scene::{mesh, Material};
+    use glam::Vec3;
+    let mut scene = common::cornell_box();
+    let base = scene.materials.len() as u32;
+    scene.materials.push(Material::metal("rough gold", Vec3::new(1.0, 0.78, 0.34), 0.4));
+    scene.materials.push(Material::glass("rough glass", 1.5, 0.4, false));
+    scene.materials.push(Material::plastic("plastic", Vec3::new(0.2, 0.3, 0.7), 0.3));
+    scene.triangles.extend(mesh::icosphere(Vec3::new(-0.15, 0.09, 0.17), 0.09, 2, base));
+    scene.triangles.extend(mesh::icosphere(Vec3::new(0.13, 0.25, 0.12), 0.08, 2, base + 1));
+    scene.triangles.extend(mesh::icosphere(Vec3::new(0.0, 0.42, -0.1), 0.07, 2, base + 2));
+    assert!(scene.features().pbr && scene.features().dielectric);
+    compare(&scene, "glossy spheres", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
+}
+
+/// Smooth glass and a mirror (delta lobes): light tracing cannot see them, so PT against BDPT;
+/// once clear and once absorbing (Beer–Lambert inside the glass). 8×8 blocks: path tracing
+/// finds the caustic under the glass only by rare BSDF samples, whose heavy tail makes small
+/// blocks' sample variances unreliable.
+#[test]
+fn specular_materials_pt_bdpt_agree() {
+    let mut scene = common::load("scenes/cornell-spheres/cornell-spheres.gltf");
+    assert!(scene.features().dielectric);
+    compare(&scene, "glass and mirror", 8, &[(Integrator::Pt, 1024), (Integrator::Bdpt, 256)]);
+    let glass = scene.materials.iter_mut().find(|m| m.name == "glass").unwrap();
+    glass.sigma = glam::Vec3::new(2.0, 8.0, 20.0);
+    compare(&scene, "absorbing glass and mirror", 8, &[(Integrator::Pt, 1024), (Integrator::Bdpt, 256)]);
+}
