@@ -112,6 +112,18 @@ class Builder:
         self.nodes.append({"name": name, "translation": list(position),
                            "extensions": {"KHR_lights_punctual": {"light": len(self.lights) - 1}}})
 
+    def spot_light(self, name, position, direction, color, intensity, inner_deg, outer_deg):
+        self.extensions_used.add("KHR_lights_punctual")
+        self.lights.append({"name": name, "type": "spot", "color": list(color), "intensity": intensity,
+                            "spot": {"innerConeAngle": math.radians(inner_deg), "outerConeAngle": math.radians(outer_deg)}})
+        back = norm(tuple(-c for c in direction))
+        ref = (0.0, 1.0, 0.0) if abs(back[1]) < 0.9 else (1.0, 0.0, 0.0)
+        x = norm(cross(ref, back))
+        y = cross(back, x)
+        matrix = list(x) + [0.0] + list(y) + [0.0] + list(back) + [0.0] + list(position) + [1.0]
+        self.nodes.append({"name": name, "matrix": matrix,
+                           "extensions": {"KHR_lights_punctual": {"light": len(self.lights) - 1}}})
+
     def directional_light(self, name, direction, color, intensity):
         self.extensions_used.add("KHR_lights_punctual")
         self.lights.append({"name": name, "type": "directional", "color": list(color), "intensity": intensity})
@@ -373,8 +385,16 @@ def veach_mis():
     b.write("veach-mis")
 
 
+def spot_box():
+    """The Cornell box lit by a spot light (glTF falloff, 20 to 35 degrees) aimed at the tall box."""
+    b = Builder()
+    cornell_walls(b)
+    b.spot_light("spot", (0.15, 0.5, 0.2), norm((-0.5, -1.0, -0.6)), (1.0, 0.9, 0.8), 1.5, 20.0, 35.0)
+    b.write("spot-box")
+
+
 SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard, "glass-sphere": glass_sphere,
-          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis}
+          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

@@ -39,13 +39,24 @@ fn area_le(light: Light, ng: vec3f, w: vec3f) -> vec3f {
     return light.emission;
 }
 
+// glTF's spot falloff along w (from the light): t² with t = clamp((cos θ − cos_outer)·scale, 0, 1).
+fn spot_falloff(light: Light, w: vec3f) -> f32 {
+    let t = clamp((dot(light.direction, w) - light.cos_outer) * light.spot_scale, 0.0, 1.0);
+    return t * t;
+}
+
+// Spot lights emit into their outer cone, sampled uniformly in solid angle.
+fn spot_cone_pdf(light: Light) -> f32 {
+    return 1.0 / (2.0 * PI * max(1.0 - light.cos_outer, 1e-7));
+}
+
 fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
     var s = LightSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, false, 0.0, 0.0, 0.0);
     if globals.light_count == 0u {
         return s;
     }
     let light = lights[sample_alias(u_sel, globals.light_count)];
-    if HAS_POINT_LIGHTS && light.kind == LIGHT_POINT {
+    if HAS_POINT_LIGHTS && (light.kind == LIGHT_POINT || light.kind == LIGHT_SPOT) {
         let d = light.position - ref_p;
         let r2 = dot(d, d);
         if r2 > 0.0 {
@@ -56,6 +67,10 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
             s.direct_pdf_w = r2;
             s.emit_pdf_w = 1.0 / (4.0 * PI);
             s.cos_l = 1.0;
+            if light.kind == LIGHT_SPOT {
+                s.li *= spot_falloff(light, -d / sqrt(r2));
+                s.emit_pdf_w = select(0.0, spot_cone_pdf(light), dot(light.direction, -d) > light.cos_outer * sqrt(r2));
+            }
         }
         return s;
     }
@@ -136,6 +151,20 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir: vec2f) -> EmissionSample {
         return e;
     }
     let light = lights[sample_alias(u_sel, globals.light_count)];
+    if HAS_POINT_LIGHTS && light.kind == LIGHT_SPOT {
+        let c = 1.0 - u_dir.x * (1.0 - light.cos_outer);
+        let r = sqrt(max(0.0, 1.0 - c * c));
+        let phi = 2.0 * PI * u_dir.y;
+        e.p = light.position;
+        e.dir = normalize(basis(light.direction) * vec3f(r * cos(phi), r * sin(phi), c));
+        e.le = light.emission * spot_falloff(light, e.dir);
+        e.pdf_pos = light.pmf;
+        e.pdf_emit = light.pmf * spot_cone_pdf(light);
+        e.cos_l = 1.0;
+        e.is_delta = true;
+        e.ok = light.pmf > 0.0 && max3(e.le) > 0.0;
+        return e;
+    }
     if HAS_POINT_LIGHTS && light.kind == LIGHT_POINT {
         let z = 1.0 - 2.0 * u_dir.x;
         let r = sqrt(max(0.0, 1.0 - z * z));

@@ -30,6 +30,7 @@ struct Material {
 const LIGHT_AREA: u32 = 0u;
 const LIGHT_POINT: u32 = 1u;
 const LIGHT_DIRECTIONAL: u32 = 2u;
+const LIGHT_SPOT: u32 = 3u;
 
 struct Light {
     // Point: position; directional: the scene's bounding-sphere centre; area: unused.
@@ -38,7 +39,7 @@ struct Light {
     // Point: radiant intensity I; directional: irradiance E; area: radiance Le.
     emission: vec3f,
     tri: u32,
-    // Directional: the direction light travels.
+    // Directional: the direction light travels; spot: its axis.
     direction: vec3f,
     // Directional: the bounding-sphere radius (its emission disk).
     radius: f32,
@@ -47,6 +48,11 @@ struct Light {
     area: f32,
     double_sided: u32,
     pad: u32,
+    // Spot: glTF's falloff t = clamp((cos θ − cos_outer) · spot_scale, 0, 1), factor t².
+    cos_outer: f32,
+    spot_scale: f32,
+    pad1: u32,
+    pad2: u32,
 }
 
 struct AliasEntry {

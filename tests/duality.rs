@@ -66,6 +66,13 @@ fn directional_light_pt_lt_bdpt_agree() {
     check_scene(SCENES[4], [512, 512, 256]);
 }
 
+#[test]
+fn spot_light_pt_lt_bdpt_agree() {
+    let scene = common::load("scenes/spot-box/spot-box.gltf");
+    assert!(scene.features().spot_lights);
+    check(scene, "spot-box", [512, 512, 256]);
+}
+
 /// Shading normals: a smooth-shaded sphere (interpolated NORMALs far from the facets' normals at
 /// this coarse tessellation). Importance transport needs Veach's adjoint correction to agree.
 #[test]

@@ -24,6 +24,7 @@ pub struct Material {
 pub const LIGHT_AREA: u32 = 0;
 pub const LIGHT_POINT: u32 = 1;
 pub const LIGHT_DIRECTIONAL: u32 = 2;
+pub const LIGHT_SPOT: u32 = 3;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -38,6 +39,10 @@ pub struct Light {
     pub area: f32,
     pub double_sided: u32,
     pub pad: u32,
+    pub cos_outer: f32,
+    pub spot_scale: f32,
+    pub pad1: u32,
+    pub pad2: u32,
 }
 
 #[repr(C)]
@@ -228,7 +233,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
     vec![
         layout_of!(BvhNode, "BvhNode", [lo, left_or_first, hi, count]),
         layout_of!(Material, "Material", [base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, pad0, pad1]),
-        layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad]),
+        layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad, cos_outer, spot_scale, pad1, pad2]),
         layout_of!(AliasEntry, "AliasEntry", [q, alias_index]),
         layout_of!(
             Globals,

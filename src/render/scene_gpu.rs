@@ -1,7 +1,7 @@
 //! The scene on the GPU: BVH, triangles in BVH order, materials, lights and their alias table.
 
 use crate::bvh::{self, Bvh};
-use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_POINT, NO_LIGHT};
+use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, NO_LIGHT};
 use crate::gpu::Gpu;
 use crate::sampling::alias_table;
 use crate::scene::{Features, Scene};
@@ -98,6 +98,7 @@ impl SceneGpu {
                 absorption: true,
                 area_lights: true,
                 point_lights: true,
+                spot_lights: true,
                 directional_lights: true,
                 shading_normals: true,
                 background: true,
@@ -144,6 +145,21 @@ impl SceneGpu {
         for l in &scene.point_lights {
             power.push(4.0 * std::f64::consts::PI * l.intensity.element_sum() as f64 / 3.0);
             lights.push(Light { kind: LIGHT_POINT, position: l.position.into(), emission: l.intensity.into(), ..Default::default() });
+        }
+        for l in &scene.spot_lights {
+            let (ci, co) = (l.inner_cone.cos(), l.outer_cone.cos());
+            // Φ ≈ I · 2π (1 − (cos inner + cos outer)/2) (pbrt-v4 SpotLight::Phi); only the
+            // selection probability depends on it, never the estimate.
+            power.push(2.0 * std::f64::consts::PI * (1.0 - 0.5 * (ci + co) as f64) * l.intensity.element_sum() as f64 / 3.0);
+            lights.push(Light {
+                kind: LIGHT_SPOT,
+                position: l.position.into(),
+                emission: l.intensity.into(),
+                direction: l.direction.into(),
+                cos_outer: co,
+                spot_scale: 1.0 / (ci - co).max(0.001),
+                ..Default::default()
+            });
         }
         let (centre, radius) = scene.bounding_sphere();
         for l in &scene.directional_lights {
@@ -224,7 +240,7 @@ impl SceneGpu {
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         vec![
             ("HAS_AREA_LIGHTS", b(self.features.area_lights)),
-            ("HAS_POINT_LIGHTS", b(self.features.point_lights)),
+            ("HAS_POINT_LIGHTS", b(self.features.point_lights || self.features.spot_lights)),
             ("HAS_DIRECTIONAL_LIGHTS", b(self.features.directional_lights)),
             ("HAS_BACKGROUND", b(self.features.background)),
             ("THIN_LENS", b(self.features.thin_lens)),

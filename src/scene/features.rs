@@ -13,6 +13,7 @@ pub struct Features {
     pub absorption: bool,
     pub area_lights: bool,
     pub point_lights: bool,
+    pub spot_lights: bool,
     pub directional_lights: bool,
     pub shading_normals: bool,
     pub background: bool,
@@ -29,6 +30,7 @@ impl Features {
             absorption: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric && m.sigma.max_element() > 0.0),
             area_lights: scene.emissive_triangle_count() > 0,
             point_lights: !scene.point_lights.is_empty(),
+            spot_lights: !scene.spot_lights.is_empty(),
             directional_lights: !scene.directional_lights.is_empty(),
             shading_normals: scene.triangles.iter().any(|t| t.n.is_some()),
             background: scene.background.max_element() > 0.0,
@@ -38,7 +40,7 @@ impl Features {
 
     /// Whether next-event estimation has anything to sample.
     pub fn has_lights(&self) -> bool {
-        self.area_lights || self.point_lights || self.directional_lights
+        self.area_lights || self.point_lights || self.spot_lights || self.directional_lights
     }
 }
 
@@ -57,6 +59,7 @@ impl fmt::Display for Features {
         push(self.absorption, "volume:absorption");
         push(self.area_lights, "light:area");
         push(self.point_lights, "light:point");
+        push(self.spot_lights, "light:spot");
         push(self.directional_lights, "light:directional");
         push(self.shading_normals, "shading-normals");
         push(self.background, "background:constant");

@@ -1,7 +1,7 @@
 //! glTF 2.0 → [`Scene`], as `shared/scene-semantics.md` reads it.
 //! Every accessor range is checked before it is read, so malformed files give an error, not a panic.
 
-use super::{Camera, DirectionalLight, Material, MaterialKind, PointLight, Scene, SceneError, Triangle};
+use super::{Camera, DirectionalLight, Material, MaterialKind, PointLight, Scene, SceneError, SpotLight, Triangle};
 use glam::{Mat3, Mat4, Vec3};
 use gltf::khr_lights_punctual::Kind as LightKind;
 use std::collections::BTreeMap;
@@ -55,6 +55,7 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
         materials,
         point_lights: Vec::new(),
         directional_lights: Vec::new(),
+        spot_lights: Vec::new(),
         cameras: Vec::new(),
         background: Vec3::ZERO,
         warnings: Vec::new(),
@@ -135,7 +136,20 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
                         }
                         scene.directional_lights.push(DirectionalLight { direction, irradiance: colour })
                     }
-                    LightKind::Spot { .. } => warnings.add("spot lights (not yet supported, skipped)"),
+                    LightKind::Spot { inner_cone_angle, outer_cone_angle } => {
+                        let direction = world.transform_vector3(-Vec3::Z).normalize_or_zero();
+                        if direction == Vec3::ZERO {
+                            return Err(err(format!("spot light of node {} has a degenerate direction", node.index())));
+                        }
+                        let outer = outer_cone_angle.clamp(1e-4, std::f32::consts::FRAC_PI_2);
+                        scene.spot_lights.push(SpotLight {
+                            position: world.transform_point3(Vec3::ZERO),
+                            direction,
+                            intensity: colour,
+                            inner_cone: inner_cone_angle.clamp(0.0, outer),
+                            outer_cone: outer,
+                        })
+                    }
                 }
             }
             for child in node.children() {

@@ -66,6 +66,7 @@ pub fn scene(name: &str, triangles: Vec<Triangle>, materials: Vec<Material>, poi
         materials,
         point_lights,
         directional_lights: Vec::new(),
+        spot_lights: Vec::new(),
         cameras: camera.into_iter().collect(),
         background: Vec3::ZERO,
         warnings: Vec::new(),

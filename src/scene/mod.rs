@@ -116,6 +116,17 @@ pub struct PointLight {
     pub intensity: Vec3,
 }
 
+/// `KHR_lights_punctual` spot light: I = color × intensity along `direction` (the node's −Z),
+/// times glTF's falloff between the inner and outer cone angles (radians).
+#[derive(Clone, Debug)]
+pub struct SpotLight {
+    pub position: Vec3,
+    pub direction: Vec3,
+    pub intensity: Vec3,
+    pub inner_cone: f32,
+    pub outer_cone: f32,
+}
+
 /// `KHR_lights_punctual` directional light: irradiance E = color × intensity (W·m⁻²) on a plane
 /// perpendicular to `direction`, the direction the light travels (the node's −Z).
 #[derive(Clone, Debug)]
@@ -149,6 +160,7 @@ pub struct Scene {
     pub materials: Vec<Material>,
     pub point_lights: Vec<PointLight>,
     pub directional_lights: Vec<DirectionalLight>,
+    pub spot_lights: Vec<SpotLight>,
     pub cameras: Vec<Camera>,
     /// Constant background radiance (black unless the scene's extras say otherwise).
     pub background: Vec3,
@@ -222,6 +234,7 @@ impl Scene {
         if self.emissive_triangle_count() == 0
             && self.point_lights.is_empty()
             && self.directional_lights.is_empty()
+            && self.spot_lights.is_empty()
             && self.background == Vec3::ZERO
         {
             self.background = Vec3::ONE;
