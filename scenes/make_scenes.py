@@ -393,8 +393,53 @@ def spot_box():
     b.write("spot-box")
 
 
+def write_hdr(path, width, height, pixel):
+    """Radiance RGBE (.hdr), flat scanlines; pixel(u, v) -> (r, g, b), v = 0 is the top row (+Y)."""
+    out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n" % (height, width))
+    for y in range(height):
+        for x in range(width):
+            r, g, b = pixel((x + 0.5) / width, (y + 0.5) / height)
+            m = max(r, g, b)
+            if m < 1e-32:
+                out += bytes(4)
+                continue
+            mant, e = math.frexp(m)
+            f = mant * 256.0 / m
+            out += bytes([int(r * f), int(g * f), int(b * f), e + 128])
+    with open(path, "wb") as fh:
+        fh.write(out)
+
+
+def sky_courtyard():
+    """The courtyard lit by an environment map alone: a blue sky gradient and a small, bright
+    sun (importance sampling matters). Camera "camera" sees the sky; camera "ground" does not."""
+    b = Builder()
+    white = b.material("white", (0.7, 0.7, 0.7))
+    blue = b.material("blue", (0.2, 0.3, 0.6))
+    b.mesh("floor", [[(-2, 0, -2), (-2, 0, 2), (2, 0, 2), (2, 0, -2)]], white)
+    b.mesh("back_wall", [[(-2, 0, -2), (2, 0, -2), (2, 1.5, -2), (-2, 1.5, -2)]], white)
+    b.mesh("left_wall", [[(-2, 0, -2), (-2, 1.5, -2), (-2, 1.5, 2), (-2, 0, 2)]], blue)
+    b.mesh("box", rotated_box(0.3, -0.4, 0.8, 0.8, 25.0, 0.0, 0.8), white)
+    b.camera("camera", (-1.0, 2.3, 4.0), (0.3, 0.2, -0.8), 45.0)
+    b.camera("ground", (0.0, 3.2, 1.2), (0.0, 0.0, -0.2), 50.0)
+    b.scene_extras = {"environment": {"uri": "sky.hdr", "strength": 1.0}}
+    os.makedirs(os.path.join(HERE, "sky-courtyard"), exist_ok=True)
+    sun_u, sun_v = 0.5 + math.atan2(0.45, 0.6) / (2 * math.pi), math.acos(0.8) / math.pi
+
+    def sky(u, v):
+        if v > 0.5:
+            return (0.05, 0.05, 0.05)  # the ground below the horizon
+        if (u - sun_u) ** 2 + (v - sun_v) ** 2 < 0.03 ** 2:
+            return (60.0, 55.0, 45.0)  # the sun
+        t = v / 0.5
+        return (0.3 + 0.5 * t, 0.5 + 0.4 * t, 1.0)
+
+    write_hdr(os.path.join(HERE, "sky-courtyard", "sky.hdr"), 128, 64, sky)
+    b.write("sky-courtyard")
+
+
 SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard, "glass-sphere": glass_sphere,
-          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box}
+          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box, "sky-courtyard": sky_courtyard}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

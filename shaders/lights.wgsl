@@ -50,7 +50,8 @@ fn spot_cone_pdf(light: Light) -> f32 {
     return 1.0 / (2.0 * PI * max(1.0 - light.cos_outer, 1e-7));
 }
 
-fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
+fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
+    let u = u3.yz;
     var s = LightSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, false, 0.0, 0.0, 0.0);
     if globals.light_count == 0u {
         return s;
@@ -71,6 +72,18 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u: vec2f) -> LightSample {
                 s.li *= spot_falloff(light, -d / sqrt(r2));
                 s.emit_pdf_w = select(0.0, spot_cone_pdf(light), dot(light.direction, -d) > light.cos_outer * sqrt(r2));
             }
+        }
+        return s;
+    }
+    if HAS_ENVIRONMENT && light.kind == LIGHT_ENV {
+        let es = env_sample(u3);
+        if es.w > 0.0 {
+            s.p = ref_p + es.xyz * (2.0 * light.radius + distance(ref_p, light.position));
+            s.li = env_le(es.xyz);
+            s.pdf = light.pmf * es.w;
+            s.direct_pdf_w = es.w;
+            s.emit_pdf_w = es.w / (PI * light.radius * light.radius);
+            s.cos_l = 1.0;
         }
         return s;
     }
@@ -145,7 +158,8 @@ struct EmissionSample {
     ok: bool,
 }
 
-fn sample_le(u_sel: f32, u_pos: vec2f, u_dir: vec2f) -> EmissionSample {
+fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
+    let u_dir = u_dir3.yz;
     var e = EmissionSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, 0.0, 0.0, false, false, false, false);
     if globals.light_count == 0u {
         return e;
@@ -177,6 +191,28 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir: vec2f) -> EmissionSample {
         e.cos_l = 1.0;
         e.is_delta = true;
         e.ok = light.pmf > 0.0;
+        return e;
+    }
+    if HAS_ENVIRONMENT && light.kind == LIGHT_ENV {
+        // A direction w from the map, then a point on the disk of the bounding sphere's radius
+        // perpendicular to it, outside the sphere; the light travels along −w (SmallVCM's
+        // BackgroundLight::Emit).
+        let es = env_sample(u_dir3);
+        if !(es.w > 0.0) {
+            return e;
+        }
+        let w = es.xyz;
+        let r = light.radius;
+        let frame = basis(w);
+        let d = r * sample_concentric_disk(u_pos);
+        e.p = light.position + w * r + frame[0] * d.x + frame[1] * d.y;
+        e.dir = -w;
+        e.le = env_le(w);
+        e.pdf_pos = light.pmf * es.w;
+        e.pdf_emit = e.pdf_pos / (PI * r * r);
+        e.cos_l = 1.0;
+        e.is_infinite = true;
+        e.ok = e.pdf_emit > 0.0 && max3(e.le) > 0.0;
         return e;
     }
     if HAS_DIRECTIONAL_LIGHTS && light.kind == LIGHT_DIRECTIONAL {
@@ -238,4 +274,24 @@ fn pdf_le_dir_area(id: u32, n_l: vec3f, w: vec3f) -> f32 {
         return 0.5 * abs(c) * INV_PI;
     }
     return max(c, 0.0) * INV_PI;
+}
+
+// The environment as seen by a ray escaping along w after a non-delta bounce: its radiance,
+// and the pdfs its light would have used (pmf included): next-event estimation's solid-angle
+// pdf, and the light subpath's emission pdf (direction × disk).
+struct EnvHit {
+    le: vec3f,
+    pdf_li: f32,
+    pdf_emit: f32,
+}
+
+fn env_hit(w: vec3f) -> EnvHit {
+    var h = EnvHit(vec3f(0.0), 0.0, 0.0);
+    if HAS_ENVIRONMENT && globals.env_light != NO_LIGHT {
+        let light = lights[globals.env_light];
+        h.le = env_le(w);
+        h.pdf_li = light.pmf * env_pdf(w);
+        h.pdf_emit = h.pdf_li / (PI * light.radius * light.radius);
+    }
+    return h;
 }

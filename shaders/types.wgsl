@@ -31,9 +31,10 @@ const LIGHT_AREA: u32 = 0u;
 const LIGHT_POINT: u32 = 1u;
 const LIGHT_DIRECTIONAL: u32 = 2u;
 const LIGHT_SPOT: u32 = 3u;
+const LIGHT_ENV: u32 = 4u;
 
 struct Light {
-    // Point: position; directional: the scene's bounding-sphere centre; area: unused.
+    // Point, spot: position; directional, environment: the scene's bounding-sphere centre.
     position: vec3f,
     kind: u32,
     // Point: radiant intensity I; directional: irradiance E; area: radiance Le.
@@ -41,7 +42,7 @@ struct Light {
     tri: u32,
     // Directional: the direction light travels; spot: its axis.
     direction: vec3f,
-    // Directional: the bounding-sphere radius (its emission disk).
+    // Directional, environment: the bounding-sphere radius (their emission disk).
     radius: f32,
     // Probability of choosing this light (∝ power), the same everywhere it is used.
     pmf: f32,
@@ -70,7 +71,10 @@ struct Globals {
     lens_radius: f32,
     cam_forward: vec3f,
     focus_distance: f32,
-    background: vec3f,
+    // The environment: its light's index and its map's size.
+    env_light: u32,
+    env_width: u32,
+    env_height: u32,
     light_count: u32,
     width: u32,
     height: u32,

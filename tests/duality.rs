@@ -14,7 +14,12 @@ const SCENES: [&str; 5] = [
 ];
 
 fn settings(integrator: Integrator, seed: u32) -> RenderSettings {
-    RenderSettings { width: 24, height: 24, integrator, max_depth: 6, seed, ..Default::default() }
+    RenderSettings { width: 24, height: 24, integrator, max_depth: 6, seed, camera: CAMERA.with(|c| c.borrow().clone()), ..Default::default() }
+}
+
+thread_local! {
+    /// The camera the next renders of this thread use (None: the scene's first).
+    static CAMERA: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
 }
 
 fn check_scene(path: &str, spp: [u32; 3]) {
@@ -141,8 +146,30 @@ fn glossy_materials_pt_lt_bdpt_agree() {
 fn specular_materials_pt_bdpt_agree() {
     let mut scene = common::load("scenes/cornell-spheres/cornell-spheres.gltf");
     assert!(scene.features().dielectric);
-    compare(&scene, "glass and mirror", 8, &[(Integrator::Pt, 1024), (Integrator::Bdpt, 256)]);
+    compare(&scene, "glass and mirror", 8, &[(Integrator::Pt, 4096), (Integrator::Bdpt, 512)]);
     let glass = scene.materials.iter_mut().find(|m| m.name == "glass").unwrap();
     glass.sigma = glam::Vec3::new(2.0, 8.0, 20.0);
-    compare(&scene, "absorbing glass and mirror", 8, &[(Integrator::Pt, 1024), (Integrator::Bdpt, 256)]);
+    compare(&scene, "absorbing glass and mirror", 8, &[(Integrator::Pt, 4096), (Integrator::Bdpt, 512)]);
+}
+
+/// An environment map with a small bright sun, importance-sampled: PT = BDPT where the sky is
+/// seen; and with a camera that sees only the ground (light tracing cannot see the environment
+/// itself, as no strategy with t = 1 ends at infinity), PT = LT = BDPT.
+#[test]
+fn environment_map_agrees() {
+    let scene = common::load("scenes/sky-courtyard/sky-courtyard.gltf");
+    assert!(scene.features().environment);
+    compare(&scene, "sky (seen)", 4, &[(Integrator::Pt, 512), (Integrator::Bdpt, 256)]);
+    CAMERA.with(|c| *c.borrow_mut() = Some("ground".into()));
+    compare(&scene, "sky (ground only)", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
+}
+
+/// A constant background (scenes[i].extras.background) is an environment too.
+#[test]
+fn constant_background_agrees() {
+    let mut scene = common::load("scenes/sky-courtyard/sky-courtyard.gltf");
+    scene.environment = None;
+    scene.background = glam::Vec3::new(0.4, 0.6, 0.9);
+    CAMERA.with(|c| *c.borrow_mut() = Some("ground".into()));
+    compare(&scene, "constant background", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
 }

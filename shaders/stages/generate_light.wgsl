@@ -25,7 +25,7 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     vertex_count[i] = 0u;
     let u_sel = rng_next(&rng);
     let u_pos = rng_next2(&rng);
-    let u_dir = rng_next2(&rng);
+    let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));
     let e = sample_le(u_sel, u_pos, u_dir);
     var path = SubpathState(vec3f(0.0), pixel, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0u);
     queue_in[i] = i;
@@ -33,7 +33,7 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
         paths[i] = path; // beta 0: shade_light ends it
         return;
     }
-    if !BDPT && !e.is_delta {
+    if !BDPT && !e.is_delta && !e.is_infinite {
         connect_light_point(e);
     }
     path.origin = offset_ray_origin(e.p, e.p_err, e.n, e.dir);

@@ -1,7 +1,6 @@
 // shade (path tracing): emission with MIS, next-event estimation (a shadow ray to a light
 // chosen ∝ power), BSDF sampling and Russian roulette; continuing paths enter the next queue.
 
-override HAS_BACKGROUND: bool = false;
 override HAS_ABSORPTION: bool = false;
 
 @compute @workgroup_size(WORKGROUP)
@@ -15,9 +14,14 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     let hit = hits[p];
     var rng = path.rng;
     if hit.tri == MISS {
-        // Constant background radiance; not sampled by NEE, so no MIS weight is needed.
-        if HAS_BACKGROUND {
-            path.radiance += path.throughput * globals.background;
+        // The environment, MIS-weighted against its own next-event estimation.
+        if HAS_ENVIRONMENT {
+            let eh = env_hit(path.dir);
+            var w = 1.0;
+            if path.pdf_dir > 0.0 {
+                w = power_heuristic(path.pdf_dir, eh.pdf_li);
+            }
+            path.radiance += path.throughput * eh.le * w;
         }
         paths[p] = path;
         return;
@@ -48,8 +52,8 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
 
     // Next-event estimation.
     let u_sel = rng_next(&rng);
-    let u_light = rng_next2(&rng);
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u && !is_delta_bsdf(m) {
+    let u_light = vec3f(rng_next(&rng), rng_next2(&rng));
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !is_delta_bsdf(m) {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);

@@ -3,7 +3,6 @@
 // sample) [(44)-(45)], s ≥ 2 (connections to each stored vertex of the paired light subpath)
 // [(40)-(41)]; then samples the next direction in radiance transport [(34)-(36)].
 
-override HAS_BACKGROUND: bool = false;
 override HAS_ABSORPTION: bool = false;
 
 @compute @workgroup_size(WORKGROUP)
@@ -17,9 +16,15 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     let hit = hits[p];
     let t = path.length + 1u; // camera subpath vertices including the camera
     if hit.tri == MISS {
-        // Constant background: no light subpath starts there, so s = 0 is its only strategy.
-        if HAS_BACKGROUND && path.length - 1u <= globals.max_depth {
-            splat_contribution(path.pixel, path.beta * globals.background, 0u, t, 1.0);
+        // s = 0 on the environment [tech. rep. (43)], before any MIS update (no hit point, and
+        // no 1/r² for a light at infinity). Seen directly it has no other strategy: weight 1.
+        if HAS_ENVIRONMENT && path.length - 1u <= globals.max_depth {
+            let eh = env_hit(path.dir);
+            var w = 1.0;
+            if path.length > 1u {
+                w = mis_weight(0.0, mis(eh.pdf_li) * path.dvcm + mis(eh.pdf_emit) * path.dvc);
+            }
+            splat_contribution(path.pixel, path.beta * eh.le * w, 0u, t, w);
         }
         return;
     }
@@ -58,9 +63,9 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
 
     // s = 1.
     let u_sel = rng_next(&rng);
-    let u_light = rng_next2(&rng);
+    let u_light = vec3f(rng_next(&rng), rng_next2(&rng));
     let delta = is_delta_bsdf(m);
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS) && globals.light_count > 0u && !delta {
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !delta {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);

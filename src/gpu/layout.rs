@@ -25,6 +25,7 @@ pub const LIGHT_AREA: u32 = 0;
 pub const LIGHT_POINT: u32 = 1;
 pub const LIGHT_DIRECTIONAL: u32 = 2;
 pub const LIGHT_SPOT: u32 = 3;
+pub const LIGHT_ENV: u32 = 4;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -63,7 +64,9 @@ pub struct Globals {
     pub lens_radius: f32,
     pub cam_forward: [f32; 3],
     pub focus_distance: f32,
-    pub background: [f32; 3],
+    pub env_light: u32,
+    pub env_width: u32,
+    pub env_height: u32,
     pub light_count: u32,
     pub width: u32,
     pub height: u32,
@@ -239,8 +242,8 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
             Globals,
             "Globals",
             [
-                cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, background,
-                light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
+                cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, env_light,
+                env_width, env_height, light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
                 max_light_vertices, strategy_depth, pad0, pad1
             ]
         ),

@@ -16,6 +16,8 @@ pub const MODULES: &[(&str, &str)] = modules![
     "bindings_bdpt",
     "normals",
     "normals_none",
+    "environment",
+    "environment_none",
     "rng",
     "math",
     "sampling",

@@ -1,7 +1,7 @@
 //! The scene on the GPU: BVH, triangles in BVH order, materials, lights and their alias table.
 
 use crate::bvh::{self, Bvh};
-use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, NO_LIGHT};
+use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_ENV, LIGHT_POINT, LIGHT_SPOT, NO_LIGHT};
 use crate::gpu::Gpu;
 use crate::sampling::alias_table;
 use crate::scene::{Features, Scene};
@@ -15,7 +15,9 @@ pub struct SceneGpu {
     pub lights: Vec<Light>,
     pub alias: Vec<AliasEntry>,
     pub tri_count: u32,
-    pub background: Vec3,
+    /// Index of the environment light, and its map's size (0 × 0 without one).
+    pub env_light: u32,
+    pub env_size: (u32, u32),
     pub layout: wgpu::BindGroupLayout,
     pub bind_group: wgpu::BindGroup,
     pub globals: wgpu::Buffer,
@@ -101,7 +103,7 @@ impl SceneGpu {
                 spot_lights: true,
                 directional_lights: true,
                 shading_normals: true,
-                background: true,
+                environment: true,
                 thin_lens: true,
             };
         }
@@ -174,6 +176,31 @@ impl SceneGpu {
                 ..Default::default()
             });
         }
+        // General pipelines compose the environment in: a black one keeps its bindings valid.
+        let environment = scene.environment_map().or_else(|| general.then(|| crate::scene::Environment::constant(Vec3::ZERO)));
+        let mut env_light = NO_LIGHT;
+        let mut env_data: Option<(Vec<[f32; 4]>, Vec<AliasEntry>, Vec<f32>)> = None;
+        if let Some(env) = &environment {
+            let (w, h) = (env.width as usize, env.height as usize);
+            let texel_bytes = (w * h * 16) as u64;
+            if texel_bytes > max_binding {
+                bail!("{}: the environment map ({w}×{h}) needs {} MiB, over this device's storage binding limit of {} MiB", scene.path.display(), texel_bytes >> 20, max_binding >> 20);
+            }
+            // Texel weights ∝ average radiance × sin θ (the solid angle a texel covers).
+            let weights: Vec<f64> = (0..w * h)
+                .map(|i| {
+                    let theta = std::f64::consts::PI * ((i / w) as f64 + 0.5) / h as f64;
+                    env.texels[i].element_sum() as f64 / 3.0 * theta.sin()
+                })
+                .collect();
+            // ∫ L dω ≈ Σ L_i sin θ_i (2π/W)(π/H); Φ = π R² ∫ L dω.
+            let integral: f64 = weights.iter().sum::<f64>() * 2.0 * std::f64::consts::PI * std::f64::consts::PI / (w * h) as f64;
+            let (ea, epmf) = alias_table(&weights);
+            env_data = Some((env.texels.iter().map(|t| [t.x, t.y, t.z, 0.0]).collect(), ea, epmf));
+            env_light = lights.len() as u32;
+            power.push(std::f64::consts::PI * (radius as f64).powi(2) * integral);
+            lights.push(Light { kind: LIGHT_ENV, position: centre.into(), radius, ..Default::default() });
+        }
         let (alias, pmf) = alias_table(&power);
         for (l, p) in lights.iter_mut().zip(&pmf) {
             l.pmf = *p;
@@ -195,12 +222,13 @@ impl SceneGpu {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // (binding, buffer): bindings 6 (normals) and 7–9 (environment) exist only with the feature.
         let mut buffers = vec![
-            storage_buffer(device, "bvh nodes", &bvh.nodes, none),
-            storage_buffer(device, "triangle vertices", &verts, none),
-            storage_buffer(device, "materials", &materials, none),
-            storage_buffer(device, "lights", &lights, none),
-            storage_buffer(device, "light alias table", &alias, none),
+            (1, storage_buffer(device, "bvh nodes", &bvh.nodes, none)),
+            (2, storage_buffer(device, "triangle vertices", &verts, none)),
+            (3, storage_buffer(device, "materials", &materials, none)),
+            (4, storage_buffer(device, "lights", &lights, none)),
+            (5, storage_buffer(device, "light alias table", &alias, none)),
         ];
         if features.shading_normals {
             let normals: Vec<[f32; 4]> = bvh
@@ -212,7 +240,13 @@ impl SceneGpu {
                     n.map(|v| [v.x, v.y, v.z, 0.0])
                 })
                 .collect();
-            buffers.push(storage_buffer(device, "shading normals", &normals, none));
+            buffers.push((6, storage_buffer(device, "shading normals", &normals, none)));
+        }
+        let env_size = environment.as_ref().map(|e| (e.width, e.height)).unwrap_or((0, 0));
+        if let Some((texels, ea, epmf)) = &env_data {
+            buffers.push((7, storage_buffer(device, "environment texels", texels, none)));
+            buffers.push((8, storage_buffer(device, "environment alias table", ea, none)));
+            buffers.push((9, storage_buffer(device, "environment texel pmf", epmf, none)));
         }
         let mut entries = vec![wgpu::BindGroupLayoutEntry {
             binding: 0,
@@ -220,19 +254,22 @@ impl SceneGpu {
             ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
             count: None,
         }];
-        entries.extend((1..=buffers.len() as u32).map(|b| storage_entry(b, true)));
+        entries.extend(buffers.iter().map(|(b, _)| storage_entry(*b, true)));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("scene"), entries: &entries });
         let mut group_entries = vec![wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }];
-        group_entries.extend(
-            buffers.iter().enumerate().map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32 + 1, resource: b.as_entire_binding() }),
-        );
+        group_entries.extend(buffers.iter().map(|(i, b)| wgpu::BindGroupEntry { binding: *i, resource: b.as_entire_binding() }));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
-        Ok(SceneGpu { tri_count: bvh.triangles.len() as u32, background: scene.background, bvh, features, lights, alias, layout, bind_group, globals, buffers })
+        drop(group_entries);
+        let buffers = buffers.into_iter().map(|(_, b)| b).collect();
+        Ok(SceneGpu { tri_count: bvh.triangles.len() as u32, env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, buffers })
     }
 
     /// Modules that depend on the scene's features (composition; see gpu/shader.rs).
     pub fn feature_modules(&self) -> Vec<&'static str> {
-        vec![if self.features.shading_normals { "normals" } else { "normals_none" }]
+        vec![
+            if self.features.shading_normals { "normals" } else { "normals_none" },
+            if self.features.environment { "environment" } else { "environment_none" },
+        ]
     }
 
     /// `override` constants from the features record.
@@ -242,7 +279,6 @@ impl SceneGpu {
             ("HAS_AREA_LIGHTS", b(self.features.area_lights)),
             ("HAS_POINT_LIGHTS", b(self.features.point_lights || self.features.spot_lights)),
             ("HAS_DIRECTIONAL_LIGHTS", b(self.features.directional_lights)),
-            ("HAS_BACKGROUND", b(self.features.background)),
             ("THIN_LENS", b(self.features.thin_lens)),
             ("HAS_PBR", b(self.features.pbr)),
             ("HAS_DIELECTRIC", b(self.features.dielectric)),

@@ -16,7 +16,8 @@ pub struct Features {
     pub spot_lights: bool,
     pub directional_lights: bool,
     pub shading_normals: bool,
-    pub background: bool,
+    /// A light at infinity: an environment map or a constant background.
+    pub environment: bool,
     pub thin_lens: bool,
 }
 
@@ -33,14 +34,14 @@ impl Features {
             spot_lights: !scene.spot_lights.is_empty(),
             directional_lights: !scene.directional_lights.is_empty(),
             shading_normals: scene.triangles.iter().any(|t| t.n.is_some()),
-            background: scene.background.max_element() > 0.0,
+            environment: scene.environment.is_some() || scene.background.max_element() > 0.0,
             thin_lens: scene.cameras.iter().any(|c| !c.is_pinhole()),
         }
     }
 
     /// Whether next-event estimation has anything to sample.
     pub fn has_lights(&self) -> bool {
-        self.area_lights || self.point_lights || self.spot_lights || self.directional_lights
+        self.area_lights || self.point_lights || self.spot_lights || self.directional_lights || self.environment
     }
 }
 
@@ -62,7 +63,7 @@ impl fmt::Display for Features {
         push(self.spot_lights, "light:spot");
         push(self.directional_lights, "light:directional");
         push(self.shading_normals, "shading-normals");
-        push(self.background, "background:constant");
+        push(self.environment, "light:environment");
         push(self.thin_lens, "camera:thin-lens");
         write!(f, "{}", if on.is_empty() { "none".to_string() } else { on.join(" ") })
     }

@@ -58,6 +58,7 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
         spot_lights: Vec::new(),
         cameras: Vec::new(),
         background: Vec3::ZERO,
+        environment: None,
         warnings: Vec::new(),
     };
     let mut used_default = false;
@@ -287,9 +288,27 @@ fn read_scene_extras(path: &Path, s: &gltf::Scene, scene: &mut Scene, w: &mut Wa
         scene.background =
             a.ok_or_else(|| SceneError::invalid(path, "scene extras: background must be an RGB array of 3 non-negative numbers"))?;
     }
-    if v.get("environment").is_some() {
-        w.add("environment maps (not yet supported, ignored)");
+    if let Some(env) = v.get("environment") {
+        let uri = env
+            .get("uri")
+            .and_then(|u| u.as_str())
+            .ok_or_else(|| SceneError::invalid(path, "scene extras: environment needs a \"uri\" string"))?;
+        let strength = env.get("strength").map(|x| x.as_f64()).unwrap_or(Some(1.0));
+        let strength = strength
+            .filter(|x| x.is_finite() && *x >= 0.0)
+            .ok_or_else(|| SceneError::invalid(path, "scene extras: environment strength must be a non-negative number"))? as f32;
+        let file = path.parent().unwrap_or(Path::new(".")).join(uri);
+        let img = image::open(&file)
+            .map_err(|e| SceneError::invalid(path, format!("environment map '{}': {e}", file.display())))?
+            .into_rgb32f();
+        let (width, height) = img.dimensions();
+        let texels: Vec<Vec3> = img.pixels().map(|p| Vec3::new(p[0], p[1], p[2]).max(Vec3::ZERO) * strength).collect();
+        if texels.iter().any(|t| !t.is_finite()) {
+            return Err(SceneError::invalid(path, format!("environment map '{}' has non-finite texels", file.display())));
+        }
+        scene.environment = Some(super::Environment { width, height, texels });
     }
+    let _ = w;
     Ok(())
 }
 

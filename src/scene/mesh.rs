@@ -69,6 +69,7 @@ pub fn scene(name: &str, triangles: Vec<Triangle>, materials: Vec<Material>, poi
         spot_lights: Vec::new(),
         cameras: camera.into_iter().collect(),
         background: Vec3::ZERO,
+        environment: None,
         warnings: Vec::new(),
     };
     s.apply_no_light_rule();

@@ -135,6 +135,21 @@ pub struct DirectionalLight {
     pub irradiance: Vec3,
 }
 
+/// An equirectangular map of radiance at infinity (row 0 is straight up, +Y), already scaled
+/// by its `strength`.
+#[derive(Clone, Debug)]
+pub struct Environment {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<Vec3>,
+}
+
+impl Environment {
+    pub fn constant(radiance: Vec3) -> Environment {
+        Environment { width: 1, height: 1, texels: vec![radiance] }
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Triangle {
     pub p: [Vec3; 3],
@@ -164,6 +179,8 @@ pub struct Scene {
     pub cameras: Vec<Camera>,
     /// Constant background radiance (black unless the scene's extras say otherwise).
     pub background: Vec3,
+    /// `scenes[i].extras.environment`: replaces the constant background when present.
+    pub environment: Option<Environment>,
     pub warnings: Vec<String>,
 }
 
@@ -193,6 +210,15 @@ impl Scene {
     pub fn bounding_sphere(&self) -> (Vec3, f32) {
         let (lo, hi) = self.bounds();
         (0.5 * (lo + hi), (0.5 * (hi - lo).length()).max(1e-3) * 1.01)
+    }
+
+    /// The light at infinity, if any: the environment map, else the constant background.
+    pub fn environment_map(&self) -> Option<Environment> {
+        match &self.environment {
+            Some(e) => Some(e.clone()),
+            None if self.background.max_element() > 0.0 => Some(Environment::constant(self.background)),
+            None => None,
+        }
     }
 
     pub fn features(&self) -> Features {
@@ -236,6 +262,7 @@ impl Scene {
             && self.directional_lights.is_empty()
             && self.spot_lights.is_empty()
             && self.background == Vec3::ZERO
+            && self.environment.is_none()
         {
             self.background = Vec3::ONE;
             self.warnings.push("the scene has no light: lit by a constant white background of radiance 1".into());
