@@ -88,15 +88,20 @@ fn strategy_index(s: u32, t: u32) -> u32 {
     return d * (d + 3u) / 2u + s;
 }
 
-// A contribution of strategy (s, t) with MIS weight w to pixel `pixel`.
-fn splat_contribution(pixel: u32, c: vec3f, s: u32, t: u32, w: f32) {
-    splat_rgb(ACC_SPLAT, pixel, c);
+// Strategy image k's counter for splat slot `slot` (layer · W·H + pixel).
+fn strategy_slot(k: u32, slot: u32) -> u32 {
+    let n = globals.width * globals.height;
+    return (k * globals.max_passes + slot / n) * n + slot % n;
+}
+
+// A contribution of strategy (s, t) with MIS weight w to splat slot `slot`.
+fn splat_contribution(slot: u32, c: vec3f, s: u32, t: u32, w: f32) {
+    splat_rgb(ACC_SPLAT, slot, c);
     if s + t >= 2u && s + t - 2u <= globals.strategy_depth {
-        let n = globals.width * globals.height;
         let k = strategy_index(s, t);
-        splat_rgb(ACC_STRATEGY, (2u * k) * n + pixel, c);
+        splat_rgb(ACC_STRATEGY, strategy_slot(2u * k, slot), c);
         if w > 0.0 {
-            splat_rgb(ACC_STRATEGY, (2u * k + 1u) * n + pixel, c / w);
+            splat_rgb(ACC_STRATEGY, strategy_slot(2u * k + 1u, slot), c / w);
         }
     }
 }

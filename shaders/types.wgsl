@@ -90,7 +90,8 @@ struct Globals {
     max_light_vertices: u32,
     // Strategy images are kept for s + t − 2 ≤ this depth (0xffffffff: none).
     strategy_depth: u32,
-    pad0: u32,
+    // Layers the splat counters hold: the most passes one batch can carry.
+    max_passes: u32,
     pad1: u32,
 }
 
@@ -99,7 +100,8 @@ struct BatchParams {
     batch_start: u32,
     batch_size: u32,
     sample_index: u32,
-    pad: u32,
+    // Whole passes in this batch (1 when the batch is part of one pass).
+    passes: u32,
 }
 
 // One camera path of the wavefront (pbrt-v4's PixelSampleState + RayWorkItem).

@@ -37,7 +37,7 @@ fn every_stage_validates() {
             for stage in stages {
                 let path = format!("stages/{stage}");
                 let mut mods = vec![
-                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, "rng", "math", "sampling", "bvh", "camera",
+                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, "passes", "rng", "math", "sampling", "bvh", "camera",
                     "interaction", "lights", "microfacet", "bsdf",
                 ];
                 if bindings == "bindings_bdpt" {

@@ -1,20 +1,25 @@
-// accumulate: each finished path adds its sample to its pixel (box filter). Slots map to distinct
-// pixels within a batch, so plain adds suffice and the sum order is fixed: deterministic.
+// accumulate: each finished path adds its sample to its pixel (box filter). One invocation per
+// pixel of the batch adds that pixel's samples in pass order: no two invocations share a pixel
+// and the sum order is fixed, so plain adds suffice and the result is deterministic.
 @compute @workgroup_size(WORKGROUP)
 fn accumulate(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
-    if i >= batch.batch_size {
+    let per_pass = min(batch.batch_size, pixel_count());
+    if i >= per_pass {
         return;
     }
-    let path = paths[i];
-    let l = path.radiance;
-    if !is_finite3(l) {
-        // Never on the film; counted so tests can insist it never happens.
-        atomicAdd(&stats[S_NONFINITE], 1u);
-        return;
+    for (var layer = 0u; layer < batch.passes; layer++) {
+        let path = paths[layer * per_pass + i];
+        let l = path.radiance;
+        let pixel = linear_pixel(path.pixel);
+        if !is_finite3(l) {
+            // Never on the film; counted so tests can insist it never happens.
+            atomicAdd(&stats[S_NONFINITE], 1u);
+            continue;
+        }
+        var px = film[pixel];
+        px.sum += vec4f(l, 1.0);
+        px.sum_sq += vec4f(l * l, 1.0);
+        film[pixel] = px;
     }
-    var px = film[path.pixel];
-    px.sum += vec4f(l, 1.0);
-    px.sum_sq += vec4f(l * l, 1.0);
-    film[path.pixel] = px;
 }

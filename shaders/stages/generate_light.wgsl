@@ -19,22 +19,22 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     if i >= batch.batch_size {
         return;
     }
-    let pixel = batch.batch_start + i;
+    let slot = batch.batch_start + i;
     // A stream of its own, independent of the camera subpath of the same pixel and sample.
-    var rng = rng_init(pixel, batch.sample_index, globals.seed ^ 0x9e3779b9u);
+    var rng = rng_init(linear_pixel(slot), linear_sample(slot), globals.seed ^ 0x9e3779b9u);
     vertex_count[i] = 0u;
     let u_sel = rng_next(&rng);
     let u_pos = rng_next2(&rng);
     let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));
     let e = sample_le(u_sel, u_pos, u_dir);
-    var path = SubpathState(vec3f(0.0), pixel, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0u);
+    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0u);
     queue_in[i] = i;
     if !e.ok {
         paths[i] = path; // beta 0: shade_light ends it
         return;
     }
     if !BDPT && !e.is_delta && !e.is_infinite {
-        connect_light_point(e);
+        connect_light_point(e, slot);
     }
     path.origin = offset_ray_origin(e.p, e.p_err, e.n, e.dir);
     path.dir = e.dir;
@@ -46,7 +46,7 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
 }
 
 // s = 1, t = 1: Le(y → camera) · G · We / (pmf · pdf_pos), as a splat (weight 1: light tracing).
-fn connect_light_point(e: EmissionSample) {
+fn connect_light_point(e: EmissionSample, slot: u32) {
     let to_cam = globals.cam_pos - e.p;
     let r2 = dot(to_cam, to_cam);
     if !(r2 > 0.0) {
@@ -63,7 +63,7 @@ fn connect_light_point(e: EmissionSample) {
     let cos_l = abs(dot(e.n, w_cam));
     let origin = offset_ray_origin(e.p, e.p_err, e.n, w_cam);
     let c = e.le * cos_l / (e.pdf_pos * globals.pixel_area * ch.cos_theta * ch.cos_theta * ch.cos_theta * r2 * globals.light_paths);
-    push_connection(ConnectionRay(origin, 1.0 - 1e-4, globals.cam_pos - origin, raster_to_pixel(ch.raster), c, 1u | (1u << 16u), 1.0, 0u, 0u, 0u));
+    push_connection(ConnectionRay(origin, 1.0 - 1e-4, globals.cam_pos - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0, 0u, 0u, 0u));
 }
 
 // Whether the emitter sampled by `e` sends light along w (front face only unless double-sided).

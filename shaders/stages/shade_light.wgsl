@@ -96,5 +96,5 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;
     let c = path.beta * f * (w / (globals.pixel_area * c3 * r2 * globals.light_paths));
     let o = offset_ray_origin(si.p, si.p_err, si.ng, w_cam);
-    push_connection(ConnectionRay(o, 1.0 - 1e-4, globals.cam_pos - o, raster_to_pixel(ch.raster), c, (path.length + 1u) | (1u << 16u), w, 0u, 0u, 0u));
+    push_connection(ConnectionRay(o, 1.0 - 1e-4, globals.cam_pos - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w, 0u, 0u, 0u));
 }

@@ -1,17 +1,19 @@
-// splat: once per pass, turns each pixel's fixed-point splat sum (light tracing's t = 1 splats,
-// and in BDPT every strategy) into this pass's sample of the pixel, adds it and its square to the
-// film (and likewise for each strategy image kept), and clears the counters for the next pass.
+// splat: after each pass (or batch of whole passes), turns each pixel's fixed-point splat sums
+// (light tracing's t = 1 splats, and in BDPT every strategy), one per pass layer in order, into
+// that pass's sample of the pixel, adds it and its square to the film (and likewise for each
+// strategy image kept), and clears the counters for the next pass.
 @compute @workgroup_size(WORKGROUP)
 fn splat(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
-    let n = globals.width * globals.height;
+    let n = pixel_count();
     if i >= n {
         return;
     }
-    film[i] = add_sample(film[i], take_fixed(ACC_SPLAT, i));
     let images = 2u * strategy_image_count();
-    for (var k = 0u; k < images; k++) {
-        let slot = k * n + i;
-        strategy_film[slot] = add_sample(strategy_film[slot], take_fixed(ACC_STRATEGY, slot));
+    for (var layer = 0u; layer < batch.passes; layer++) {
+        film[i] = add_sample(film[i], take_fixed(ACC_SPLAT, layer * n + i));
+        for (var k = 0u; k < images; k++) {
+            strategy_film[k * n + i] = add_sample(strategy_film[k * n + i], take_fixed(ACC_STRATEGY, strategy_slot(k, layer * n + i)));
+        }
     }
 }

@@ -78,7 +78,7 @@ pub struct Globals {
     pub pixel_area: f32,
     pub max_light_vertices: u32,
     pub strategy_depth: u32,
-    pub pad0: u32,
+    pub max_passes: u32,
     pub pad1: u32,
 }
 
@@ -88,7 +88,7 @@ pub struct BatchParams {
     pub batch_start: u32,
     pub batch_size: u32,
     pub sample_index: u32,
-    pub pad: u32,
+    pub passes: u32,
 }
 
 #[repr(C)]
@@ -244,10 +244,10 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
             [
                 cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, env_light,
                 env_width, env_height, light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
-                max_light_vertices, strategy_depth, pad0, pad1
+                max_light_vertices, strategy_depth, max_passes, pad1
             ]
         ),
-        layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, pad]),
+        layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, passes]),
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
         layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, pad1]),

@@ -18,6 +18,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "normals_none",
     "environment",
     "environment_none",
+    "passes",
     "rng",
     "math",
     "sampling",

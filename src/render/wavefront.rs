@@ -20,6 +20,9 @@ use anyhow::{bail, Context, Result};
 use std::collections::HashMap;
 
 const PARAM_SLOTS: u32 = 64;
+/// Paths a batch should hold at least, if the device allows (small images: several passes).
+const PATHS_IN_FLIGHT: u64 = 1 << 16;
+const MAX_PASSES_PER_BATCH: u64 = 256;
 /// Bounces encoded before the host checks whether any path is still alive: paths rarely live
 /// long under Russian roulette, and every encoded bounce costs four dispatches even when empty.
 const BOUNCES_PER_CHECK: usize = 8;
@@ -125,7 +128,11 @@ impl Renderer {
         if integrator == Integrator::Bdpt {
             device_cap = device_cap.min(max_binding / (lv_size * max_lv as u64));
         }
-        let batch_size = settings.batch_size.map(|b| b as u64).unwrap_or(pixels).clamp(1, pixels).min(device_cap) as u32;
+        // Small images carry several whole passes per batch (enough paths to keep the device
+        // busy); large ones split a pass into batches.
+        let wanted = settings.batch_size.map(|b| b as u64).unwrap_or(pixels.max(PATHS_IN_FLIGHT)).max(1).min(device_cap);
+        let max_passes = if wanted >= 2 * pixels { (wanted / pixels).min(MAX_PASSES_PER_BATCH) } else { 1 };
+        let batch_size = if max_passes > 1 { max_passes * pixels } else { wanted.min(pixels) } as u32;
         let b = batch_size as u64;
         let none = wgpu::BufferUsages::empty();
         let paths = rw_buffer(&device, "paths", b * per_path, none);
@@ -140,10 +147,10 @@ impl Renderer {
         let lv_count = if integrator == Integrator::Bdpt { b * max_lv as u64 } else { 1 };
         let light_vertices = rw_buffer(&device, "light vertices", lv_count * lv_size, none);
         let vertex_count = rw_buffer(&device, "light vertex counts", b * 4, none);
-        let splat_buf = rw_buffer(&device, "splat", if bidirectional { pixels * 24 } else { 16 }, none);
+        let splat_buf = rw_buffer(&device, "splat", if bidirectional { max_passes * pixels * 24 } else { 16 }, none);
         let strategy_depth = settings.strategy_depth.filter(|_| bidirectional);
         let strategy_images = strategy_depth.map(strategy_count).unwrap_or(0);
-        let strategy_bytes = strategy_images as u64 * 2 * pixels * 24;
+        let strategy_bytes = strategy_images as u64 * 2 * max_passes * pixels * 24;
         if strategy_bytes > max_binding {
             bail!(
                 "strategy images up to depth {} need {} MiB, over this device's storage binding limit of {} MiB: lower the depth or the resolution",
@@ -228,7 +235,7 @@ impl Renderer {
                 mods.push("bindings_control");
             }
             mods.extend(&feature_modules);
-            mods.extend(["rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "microfacet", "bsdf"]);
+            mods.extend(["passes", "rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
                 mods.extend(["mis", "splat", "connection"]);
             }
@@ -277,6 +284,7 @@ impl Renderer {
             light_paths: pixels as f32,
             pixel_area: 4.0 * fov_t * fov_t * (w as f32 / h as f32) / pixels as f32,
             max_light_vertices: max_lv,
+            max_passes: max_passes as u32,
             strategy_depth: strategy_depth.unwrap_or(u32::MAX),
             ..Default::default()
         };
@@ -414,28 +422,41 @@ impl Renderer {
     /// Renders `count` more samples per pixel and submits them (does not wait).
     pub fn render_samples(&mut self, count: u32) {
         let pixels = self.pixels();
+        let max_passes = (self.batch_size / pixels).max(1);
         let mut pending: Vec<(u32, BatchParams)> = Vec::new();
         let mut next_slot = 0u32;
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") });
-        for _ in 0..count {
+        let mut left = count;
+        while left > 0 {
+            // Either k whole passes in one batch, or one pass in batches of the image.
+            let passes = left.min(max_passes);
             let mut start = 0;
-            while start < pixels {
-                let size = self.batch_size.min(pixels - start);
+            let end = if passes > 1 { passes * pixels } else { pixels };
+            let mut offset = 0;
+            while start < end {
+                let size = self.batch_size.min(end - start);
                 let slot = next_slot;
                 next_slot += 1;
-                pending.push((slot, BatchParams { batch_start: start, batch_size: size, sample_index: self.samples, pad: 0 }));
-                self.encode_batch(&mut enc, &mut pending, slot * self.params_stride as u32, size);
+                offset = slot * self.params_stride as u32;
+                pending.push((slot, BatchParams { batch_start: start, batch_size: size, sample_index: self.samples, passes }));
+                self.encode_batch(&mut enc, &mut pending, offset, size);
                 start += size;
-                if next_slot == PARAM_SLOTS {
+                if next_slot == PARAM_SLOTS && start < end {
                     let done = std::mem::replace(&mut enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
                     self.submit(done, &mut pending);
                     next_slot = 0;
                 }
             }
             if self.settings.integrator != Integrator::Pt {
-                self.stage(&mut enc, "splat", 0, 0, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
+                self.stage(&mut enc, "splat", 0, offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
             }
-            self.samples += 1;
+            if next_slot == PARAM_SLOTS {
+                let done = std::mem::replace(&mut enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
+                self.submit(done, &mut pending);
+                next_slot = 0;
+            }
+            self.samples += passes;
+            left -= passes;
         }
         self.submit(enc, &mut pending);
     }
