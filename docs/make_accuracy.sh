@@ -69,6 +69,7 @@ sweep_block() { # title integrator sweep [extra args]
 scene_block cornell-box 96 96 90
 scene_block door-ajar 96 72 150
 scene_block point-box 96 96 60
+scene_block glass-sphere 128 96 120
 
 echo "## Knobs (Cornell box, 96×96, half the budget per series)" >> "$md"
 echo >> "$md"

@@ -81,8 +81,26 @@ class Builder:
                     idx.extend([a, b, a + 1])
                 if i != n_lat - 1:
                     idx.extend([a + 1, b, b + 1])
-        self.meshes.append((name, pos, idx, material, nrm))
+        self.meshes.append((name, pos, idx, material, nrm, None))
         self.nodes.append({"name": name, "mesh": len(self.meshes) - 1})
+
+    def textured_quad(self, name, corners, uvs, material):
+        """One quad with TEXCOORD_0 (uv (0,0) = the image's top-left)."""
+        self.meshes.append((name, list(corners), [0, 1, 2, 0, 2, 3], material, None, list(uvs)))
+        self.nodes.append({"name": name, "mesh": len(self.meshes) - 1})
+
+    def texture(self, uri, nearest=False, wrap=10497):
+        self.images = getattr(self, "images", [])
+        self.samplers = getattr(self, "samplers", [])
+        self.textures = getattr(self, "textures", [])
+        self.images.append({"uri": uri})
+        sampler = {"wrapS": wrap, "wrapT": wrap}
+        if nearest:
+            sampler["magFilter"] = 9728
+            sampler["minFilter"] = 9728
+        self.samplers.append(sampler)
+        self.textures.append({"source": len(self.images) - 1, "sampler": len(self.samplers) - 1})
+        return len(self.textures) - 1
 
     def mesh(self, name, quads, material):
         """quads: list of 4-corner lists, counter-clockwise seen from the side the normal points to."""
@@ -91,7 +109,7 @@ class Builder:
             base = len(pos)
             pos.extend(q)
             idx.extend([base, base + 1, base + 2, base, base + 2, base + 3])
-        self.meshes.append((name, pos, idx, material, None))
+        self.meshes.append((name, pos, idx, material, None, None))
         self.nodes.append({"name": name, "mesh": len(self.meshes) - 1})
 
     def camera(self, name, position, target, yfov_deg):
@@ -140,8 +158,15 @@ class Builder:
         os.makedirs(out_dir, exist_ok=True)
         blob = bytearray()
         buffer_views, accessors, meshes = [], [], []
-        for (mname, pos, idx, mat, nrm) in self.meshes:
+        for (mname, pos, idx, mat, nrm, uvs) in self.meshes:
             attributes = {}
+            if uvs is not None:
+                t_off = len(blob)
+                for t in uvs:
+                    blob += struct.pack("<2f", *t)
+                buffer_views.append({"buffer": 0, "byteOffset": t_off, "byteLength": len(blob) - t_off, "target": 34962})
+                accessors.append({"bufferView": len(buffer_views) - 1, "componentType": 5126, "count": len(uvs), "type": "VEC2"})
+                attributes["TEXCOORD_0"] = len(accessors) - 1
             if nrm is not None:
                 n_off = len(blob)
                 for n in nrm:
@@ -178,6 +203,9 @@ class Builder:
             "bufferViews": buffer_views,
             "buffers": [{"uri": name + ".bin", "byteLength": len(blob)}],
         }
+        for key in ("images", "samplers", "textures"):
+            if getattr(self, key, None):
+                doc[key] = getattr(self, key)
         if getattr(self, "cameras", None):
             doc["cameras"] = self.cameras
         if self.lights:
@@ -393,6 +421,25 @@ def spot_box():
     b.write("spot-box")
 
 
+def write_png(path, width, height, pixel):
+    """8-bit RGB PNG from pixel(x, y) -> (r, g, b) in 0..255 (stdlib zlib)."""
+    import zlib
+    raw = bytearray()
+    for y in range(height):
+        raw.append(0)
+        for x in range(width):
+            raw += bytes(pixel(x, y))
+
+    def chunk(tag, data):
+        c = struct.pack(">I", len(data)) + tag + data
+        return c + struct.pack(">I", zlib.crc32(tag + data) & 0xffffffff)
+
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(bytes(raw), 9)) + chunk(b"IEND", b"")
+    with open(path, "wb") as f:
+        f.write(png)
+
+
 def write_hdr(path, width, height, pixel):
     """Radiance RGBE (.hdr), flat scanlines; pixel(u, v) -> (r, g, b), v = 0 is the top row (+Y)."""
     out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n" % (height, width))
@@ -438,8 +485,43 @@ def sky_courtyard():
     b.write("sky-courtyard")
 
 
+def textured_box():
+    """The Cornell box with textures: a checkerboard floor (sRGB baseColor, NEAREST, REPEAT
+    four times), a back wall with a smooth gradient (bilinear, CLAMP), a rough metal plate
+    whose roughness comes from a metallicRoughness map, and a striped emissive light."""
+    b = Builder()
+    d = os.path.join(HERE, "textured-box")
+    os.makedirs(d, exist_ok=True)
+    write_png(os.path.join(d, "checker.png"), 8, 8, lambda x, y: (230, 230, 230) if (x + y) % 2 == 0 else (40, 60, 120))
+    write_png(os.path.join(d, "gradient.png"), 16, 16, lambda x, y: (255 - 12 * y, 80 + 10 * x, 40 + 13 * y))
+    write_png(os.path.join(d, "roughness.png"), 8, 8, lambda x, y: (0, 40 + 200 * (x % 2), 255))
+    write_png(os.path.join(d, "stripes.png"), 8, 2, lambda x, y: (255, 255, 255) if x % 2 == 0 else (255, 128, 32))
+    white = b.material("white", (0.725, 0.71, 0.68))
+    red = b.material("red", (0.63, 0.065, 0.05))
+    green = b.material("green", (0.14, 0.45, 0.091))
+    x0, x1, z0, z1 = -W / 2, W / 2, -D / 2, D / 2
+    checker = b.material("checker", (1.0, 1.0, 1.0))
+    b.materials[checker]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": b.texture("checker.png", nearest=True)}
+    gradient = b.material("gradient", (0.9, 0.9, 0.9))
+    b.materials[gradient]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": b.texture("gradient.png", wrap=33071)}
+    plate = b.pbr_material("plate", (0.9, 0.9, 0.9), 1.0, 1.0)
+    b.materials[plate]["pbrMetallicRoughness"]["metallicRoughnessTexture"] = {"index": b.texture("roughness.png")}
+    light = b.material("light", (0.0, 0.0, 0.0), emission=(17.0, 14.0, 10.0))
+    b.materials[light]["emissiveTexture"] = {"index": b.texture("stripes.png", nearest=True)}
+    b.textured_quad("floor", [(x0, 0, z0), (x0, 0, z1), (x1, 0, z1), (x1, 0, z0)], [(0, 0), (0, 4), (4, 4), (4, 0)], checker)
+    b.mesh("ceiling", [[(x0, H, z0), (x1, H, z0), (x1, H, z1), (x0, H, z1)]], white)
+    b.textured_quad("back", [(x0, 0, z0), (x1, 0, z0), (x1, H, z0), (x0, H, z0)], [(0, 1), (1, 1), (1, 0), (0, 0)], gradient)
+    b.mesh("left", [[(x0, 0, z0), (x0, H, z0), (x0, H, z1), (x0, 0, z1)]], red)
+    b.mesh("right", [[(x1, 0, z0), (x1, 0, z1), (x1, H, z1), (x1, H, z0)]], green)
+    b.textured_quad("plate", [(-0.2, 0.05, -0.1), (-0.2, 0.05, 0.15), (0.05, 0.2, 0.15), (0.05, 0.2, -0.1)], [(0, 0), (0, 1), (1, 1), (1, 0)], plate)
+    ly, lx, lz = H - 0.001, 0.1, 0.06
+    b.textured_quad("light", [(-lx, ly, -lz), (lx, ly, -lz), (lx, ly, lz), (-lx, ly, lz)], [(0, 0), (1, 0), (1, 1), (0, 1)], light)
+    b.camera("camera", (0.0, H / 2, 1.05), (0.0, H / 2, 0.0), 39.3)
+    b.write("textured-box")
+
+
 SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard, "glass-sphere": glass_sphere,
-          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box, "sky-courtyard": sky_courtyard}
+          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box, "sky-courtyard": sky_courtyard, "textured-box": textured_box}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

@@ -23,8 +23,26 @@ struct Material {
     ior: f32,
     // dielectric f90 = specularFactor.
     spec_f90: f32,
+    // Texture indices (NO_TEXTURE for none): baseColor, metallicRoughness, emissive.
+    base_tex: u32,
+    mr_tex: u32,
+    emissive_tex: u32,
     pad0: u32,
     pad1: u32,
+    pad2: u32,
+}
+
+const NO_TEXTURE: u32 = 0xffffffffu;
+const TEX_NEAREST: u32 = 16u;
+const TEX_SRGB: u32 = 32u;
+
+// A texture in the texel buffer: RGBA8 texels from `offset`, row 0 at the top; flags: wrap_s
+// (bits 0-1), wrap_t (bits 2-3: 0 repeat, 1 clamp, 2 mirror), TEX_NEAREST, TEX_SRGB.
+struct TexInfo {
+    offset: u32,
+    width: u32,
+    height: u32,
+    flags: u32,
 }
 
 const LIGHT_AREA: u32 = 0u;
@@ -150,6 +168,11 @@ struct LightVertex {
     beta: vec3f,
     // Largest component of the position's rounding error bound (for offsetting rays to it).
     p_err: f32,
+    // Where on which triangle (for textured materials).
+    tri: u32,
+    b1: f32,
+    b2: f32,
+    pad: u32,
 }
 
 // A connection (shadow) ray whose unoccluded contribution is splatted into a pixel.

@@ -139,3 +139,16 @@ fn impossible_options_are_refused() {
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn missing_texture_image() {
+    let dir = std::env::temp_dir().join(format!("duality-bad-tex-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = common::repo_path("scenes/textured-box");
+    for f in ["textured-box.gltf", "textured-box.bin", "checker.png", "gradient.png", "roughness.png"] {
+        std::fs::copy(src.join(f), dir.join(f)).unwrap();
+    }
+    // stripes.png (the light's emissive texture) is missing.
+    expect_error(&dir.join("textured-box.gltf"), "cannot load texture image");
+}

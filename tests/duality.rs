@@ -173,3 +173,12 @@ fn constant_background_agrees() {
     CAMERA.with(|c| *c.borrow_mut() = Some("ground".into()));
     compare(&scene, "constant background", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
 }
+
+/// Textures: an sRGB checker (NEAREST, REPEAT), a bilinear gradient (CLAMP), a metallicRoughness
+/// map and an emissive texture on the light (also in light selection and emission sampling).
+#[test]
+fn textured_scene_pt_lt_bdpt_agree() {
+    let scene = common::load("scenes/textured-box/textured-box.gltf");
+    assert!(scene.features().textures);
+    compare(&scene, "textured box", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
+}

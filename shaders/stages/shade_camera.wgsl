@@ -29,7 +29,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let si = make_interaction(hit);
-    let m = materials[si.material];
+    let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
     let wo = -path.dir;
     if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
         path.beta *= exp(-m.sigma * hit.t);
@@ -45,7 +45,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     // s = 0.
     if HAS_AREA_LIGHTS && si.light != NO_LIGHT && path.length - 1u <= globals.max_depth {
         let light = lights[si.light];
-        let le = area_le(light, si.ng, wo);
+        let le = area_le(light, si.ng, wo) * emission_scale(m, hit.tri, hit.b1, hit.b2);
         if any(le > vec3f(0.0)) {
             var w = 1.0;
             if path.length > 1u {
@@ -108,7 +108,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         if !any(f_c > vec3f(0.0)) {
             continue;
         }
-        let ml = materials[lv.material];
+        let ml = material_at(materials[lv.material], lv.tri, lv.b1, lv.b2);
         let f_l = bsdf_eval(ml, lv.wo, -dir, lv.ng, lv.ns, true);
         if !any(f_l > vec3f(0.0)) {
             continue;

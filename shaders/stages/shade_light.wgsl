@@ -16,7 +16,7 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let si = make_interaction(hit);
-    let m = materials[si.material];
+    let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
     let wo = -path.dir;
     if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
         path.beta *= exp(-m.sigma * hit.t);
@@ -34,7 +34,7 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
     let delta = is_delta_bsdf(m);
     if BDPT && !delta && k + 1u <= globals.max_depth && k <= globals.max_light_vertices {
         light_vertices[p * globals.max_light_vertices + k - 1u] =
-            LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err));
+            LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, 0u);
         vertex_count[p] = k;
     }
     if !delta && k <= globals.max_depth {

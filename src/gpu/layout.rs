@@ -17,8 +17,25 @@ pub struct Material {
     pub alpha: f32,
     pub ior: f32,
     pub spec_f90: f32,
+    pub base_tex: u32,
+    pub mr_tex: u32,
+    pub emissive_tex: u32,
     pub pad0: u32,
     pub pad1: u32,
+    pub pad2: u32,
+}
+
+pub const NO_TEXTURE: u32 = u32::MAX;
+pub const TEX_NEAREST: u32 = 16;
+pub const TEX_SRGB: u32 = 32;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TexInfo {
+    pub offset: u32,
+    pub width: u32,
+    pub height: u32,
+    pub flags: u32,
 }
 
 pub const LIGHT_AREA: u32 = 0;
@@ -132,6 +149,10 @@ pub struct LightVertex {
     pub dvc: f32,
     pub beta: [f32; 3],
     pub p_err: f32,
+    pub tri: u32,
+    pub b1: f32,
+    pub b2: f32,
+    pub pad: u32,
 }
 
 #[repr(C)]
@@ -235,9 +256,13 @@ macro_rules! layout_of {
 pub fn shared_layouts() -> Vec<LayoutEntry> {
     vec![
         layout_of!(BvhNode, "BvhNode", [lo, left_or_first, hi, count]),
-        layout_of!(Material, "Material", [base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, pad0, pad1]),
+        layout_of!(Material, "Material", [
+                base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, base_tex, mr_tex, emissive_tex, pad0,
+                pad1, pad2
+            ]),
         layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad, cos_outer, spot_scale, pad1, pad2]),
         layout_of!(AliasEntry, "AliasEntry", [q, alias_index]),
+        layout_of!(TexInfo, "TexInfo", [offset, width, height, flags]),
         layout_of!(
             Globals,
             "Globals",
@@ -251,7 +276,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
         layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, pad1]),
-        layout_of!(LightVertex, "LightVertex", [p, material, ng, length, ns, dvcm, wo, dvc, beta, p_err]),
+        layout_of!(LightVertex, "LightVertex", [p, material, ng, length, ns, dvcm, wo, dvc, beta, p_err, tri, b1, b2, pad]),
         layout_of!(
             ConnectionRay,
             "ConnectionRay",

@@ -18,6 +18,8 @@ pub const MODULES: &[(&str, &str)] = modules![
     "normals_none",
     "environment",
     "environment_none",
+    "textures",
+    "textures_none",
     "passes",
     "rng",
     "math",

@@ -76,8 +76,10 @@ pub fn gpu_material(m: &crate::scene::Material) -> layout::Material {
         alpha: m.roughness * m.roughness,
         ior: m.ior,
         spec_f90: m.specular,
-        pad0: 0,
-        pad1: 0,
+        base_tex: m.base_color_texture.unwrap_or(layout::NO_TEXTURE),
+        mr_tex: m.metallic_roughness_texture.unwrap_or(layout::NO_TEXTURE),
+        emissive_tex: m.emissive_texture.unwrap_or(layout::NO_TEXTURE),
+        ..Default::default()
     }
 }
 
@@ -104,6 +106,7 @@ impl SceneGpu {
                 directional_lights: true,
                 shading_normals: true,
                 environment: true,
+                textures: true,
                 thin_lens: true,
             };
         }
@@ -134,7 +137,9 @@ impl SceneGpu {
             let area = t.area();
             light_of_tri[i] = lights.len() as u32;
             let faces = if m.double_sided { 2.0 } else { 1.0 };
-            power.push(std::f64::consts::PI * area as f64 * faces * m.emission.element_sum() as f64 / 3.0);
+            // An emissive texture enters the selection power by its mean (selection only).
+            let tex = m.emissive_texture.map(|k| scene.textures[k as usize].mean_rgb()).unwrap_or(Vec3::ONE);
+            power.push(std::f64::consts::PI * area as f64 * faces * (m.emission * tex).element_sum() as f64 / 3.0);
             lights.push(Light {
                 kind: LIGHT_AREA,
                 emission: m.emission.into(),
@@ -243,6 +248,34 @@ impl SceneGpu {
             buffers.push((6, storage_buffer(device, "shading normals", &normals, none)));
         }
         let env_size = environment.as_ref().map(|e| (e.width, e.height)).unwrap_or((0, 0));
+        if features.textures {
+            let mut info = Vec::new();
+            let mut texels: Vec<u32> = Vec::new();
+            for t in &scene.textures {
+                let flags = t.wrap_s as u32 | (t.wrap_t as u32) << 2 | if t.nearest { layout::TEX_NEAREST } else { 0 } | if t.srgb { layout::TEX_SRGB } else { 0 };
+                info.push(layout::TexInfo { offset: texels.len() as u32, width: t.width, height: t.height, flags });
+                texels.extend(&t.texels);
+            }
+            if texels.len() as u64 * 4 > max_binding {
+                bail!(
+                    "{}: the scene's textures need {} MiB, over this device's storage binding limit of {} MiB",
+                    scene.path.display(),
+                    (texels.len() as u64 * 4) >> 20,
+                    max_binding >> 20
+                );
+            }
+            let uvs: Vec<[f32; 4]> = bvh
+                .order
+                .iter()
+                .flat_map(|&src| {
+                    let uv = scene.triangles[src as usize].uv.unwrap_or([glam::Vec2::ZERO; 3]);
+                    [[uv[0].x, uv[0].y, uv[1].x, uv[1].y], [uv[2].x, uv[2].y, 0.0, 0.0]]
+                })
+                .collect();
+            buffers.push((10, storage_buffer(device, "texture info", &info, none)));
+            buffers.push((11, storage_buffer(device, "texels", &texels, none)));
+            buffers.push((12, storage_buffer(device, "texture coordinates", &uvs, none)));
+        }
         if let Some((texels, ea, epmf)) = &env_data {
             buffers.push((7, storage_buffer(device, "environment texels", texels, none)));
             buffers.push((8, storage_buffer(device, "environment alias table", ea, none)));
@@ -269,6 +302,7 @@ impl SceneGpu {
         vec![
             if self.features.shading_normals { "normals" } else { "normals_none" },
             if self.features.environment { "environment" } else { "environment_none" },
+            if self.features.textures { "textures" } else { "textures_none" },
         ]
     }
 

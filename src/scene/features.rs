@@ -19,6 +19,7 @@ pub struct Features {
     /// A light at infinity: an environment map or a constant background.
     pub environment: bool,
     pub thin_lens: bool,
+    pub textures: bool,
 }
 
 impl Features {
@@ -36,6 +37,7 @@ impl Features {
             shading_normals: scene.triangles.iter().any(|t| t.n.is_some()),
             environment: scene.environment.is_some() || scene.background.max_element() > 0.0,
             thin_lens: scene.cameras.iter().any(|c| !c.is_pinhole()),
+            textures: !scene.textures.is_empty(),
         }
     }
 
@@ -65,6 +67,7 @@ impl fmt::Display for Features {
         push(self.shading_normals, "shading-normals");
         push(self.environment, "light:environment");
         push(self.thin_lens, "camera:thin-lens");
+        push(self.textures, "textures");
         write!(f, "{}", if on.is_empty() { "none".to_string() } else { on.join(" ") })
     }
 }

@@ -47,12 +47,15 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     let doc = &gltf.document;
     let mut warnings = Warnings::default();
 
-    let materials = load_materials(doc, &mut warnings);
+    let mut textures = TextureTable::default();
+    let materials = load_materials(doc, &mut warnings, &mut textures);
+    let scene_textures = textures.load(path, doc, base, &buffers)?;
     let default_material = materials.len() as u32; // glTF's default material, appended below
     let mut scene = Scene {
         path: path.to_path_buf(),
         triangles: Vec::new(),
         materials,
+        textures: scene_textures,
         point_lights: Vec::new(),
         directional_lights: Vec::new(),
         spot_lights: Vec::new(),
@@ -161,6 +164,9 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     // First camera node in the order of glTF's `nodes` array.
     camera_nodes.sort_by_key(|(i, _)| *i);
     scene.cameras = camera_nodes.into_iter().map(|(_, c)| c).collect();
+    if doc.extensions_used().any(|e| e == "KHR_texture_transform") {
+        warnings.add("KHR_texture_transform (ignored)");
+    }
     if doc.animations().next().is_some() {
         warnings.add("animations (rendered in the static pose)");
     }
@@ -193,7 +199,42 @@ impl Warnings {
     }
 }
 
-fn load_materials(doc: &gltf::Document, w: &mut Warnings) -> Vec<Material> {
+/// Textures referenced by materials, each (glTF texture, sRGB?) once.
+#[derive(Default)]
+struct TextureTable {
+    refs: Vec<(usize, bool)>,
+}
+
+impl TextureTable {
+    fn add(&mut self, info: &gltf::texture::Info, srgb: bool, w: &mut Warnings, what: &str) -> Option<u32> {
+        if info.tex_coord() != 0 {
+            w.add(&format!("{what} uses TEXCOORD_{} (TEXCOORD_0 used)", info.tex_coord()));
+        }
+        let key = (info.texture().index(), srgb);
+        let i = self.refs.iter().position(|k| *k == key).unwrap_or_else(|| {
+            self.refs.push(key);
+            self.refs.len() - 1
+        });
+        Some(i as u32)
+    }
+
+    fn load(&self, path: &Path, doc: &gltf::Document, base: &Path, buffers: &[gltf::buffer::Data]) -> Result<Vec<super::Texture>, SceneError> {
+        if self.refs.is_empty() {
+            return Ok(Vec::new());
+        }
+        let images = gltf::import_images(doc, Some(base), buffers).map_err(|e| SceneError::invalid(path, format!("cannot load texture image: {e}")))?;
+        self.refs
+            .iter()
+            .map(|&(t, srgb)| {
+                let tex = doc.textures().nth(t).ok_or_else(|| SceneError::invalid(path, format!("texture {t} does not exist")))?;
+                let img = images.get(tex.source().index()).ok_or_else(|| SceneError::invalid(path, format!("texture {t}: image missing")))?;
+                super::texture::from_gltf(path, img, &tex.sampler(), srgb)
+            })
+            .collect()
+    }
+}
+
+fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut TextureTable) -> Vec<Material> {
     doc.materials()
         .map(|m| {
             let name = m.name().map(str::to_string).unwrap_or_else(|| format!("material {}", m.index().unwrap_or(0)));
@@ -239,10 +280,11 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings) -> Vec<Material> {
                 _ if metallic == 0.0 && specular == 0.0 => MaterialKind::Lambertian,
                 _ => MaterialKind::Pbr,
             };
+            let base_color_texture = pbr.base_color_texture().and_then(|i| textures.add(&i, true, w, "baseColorTexture"));
+            let metallic_roughness_texture =
+                pbr.metallic_roughness_texture().and_then(|i| textures.add(&i, false, w, "metallicRoughnessTexture"));
+            let emissive_texture = m.emissive_texture().and_then(|i| textures.add(&i, true, w, "emissiveTexture"));
             for (tex, what) in [
-                (pbr.base_color_texture().is_some(), "baseColorTexture"),
-                (pbr.metallic_roughness_texture().is_some(), "metallicRoughnessTexture"),
-                (m.emissive_texture().is_some(), "emissiveTexture"),
                 (m.normal_texture().is_some(), "normalTexture"),
                 (m.occlusion_texture().is_some(), "occlusionTexture (ignored by a path tracer)"),
             ] {
@@ -271,6 +313,9 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings) -> Vec<Material> {
                 specular: specular.clamp(0.0, 1.0),
                 specular_color: specular_color.max(Vec3::ZERO),
                 sigma,
+                base_color_texture,
+                metallic_roughness_texture,
+                emissive_texture,
             }
         })
         .collect()
@@ -377,6 +422,9 @@ fn read_primitive(
     if let Some(a) = prim.get(&gltf::Semantic::Normals) {
         check_accessor(path, &a, buffers, "NORMAL")?;
     }
+    if let Some(a) = prim.get(&gltf::Semantic::TexCoords(0)) {
+        check_accessor(path, &a, buffers, "TEXCOORD_0")?;
+    }
     if let Some(a) = prim.indices() {
         check_accessor(path, &a, buffers, "indices")?;
     }
@@ -387,6 +435,12 @@ fn read_primitive(
     if let Some(n) = &normals {
         if n.len() != positions.len() {
             return Err(err(format!("NORMAL has {} elements, POSITION {}", n.len(), positions.len())));
+        }
+    }
+    let uvs: Option<Vec<glam::Vec2>> = reader.read_tex_coords(0).map(|t| t.into_f32().map(glam::Vec2::from).collect());
+    if let Some(u) = &uvs {
+        if u.len() != positions.len() {
+            return Err(err(format!("TEXCOORD_0 has {} elements, POSITION {}", u.len(), positions.len())));
         }
     }
     let indices: Vec<u32> = match reader.read_indices() {
@@ -413,7 +467,8 @@ fn read_primitive(
         }
         let p = idx.map(|i| world.transform_point3(positions[i]));
         let n = normals.as_ref().map(|n| idx.map(|i| (normal_matrix * n[i]).normalize_or_zero()));
-        let t = Triangle { p, n, material };
+        let uv = uvs.as_ref().map(|u| idx.map(|i| u[i]));
+        let t = Triangle { p, n, uv, material };
         let a = t.area();
         if !(a > 0.0 && a.is_finite()) || !p.iter().all(|q| q.is_finite()) {
             dropped += 1;

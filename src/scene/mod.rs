@@ -5,12 +5,14 @@ mod camera;
 mod features;
 mod gltf_load;
 pub mod mesh;
+pub mod texture;
 
 pub use camera::Camera;
 pub use features::Features;
 pub use gltf_load::load_gltf;
+pub use texture::Texture;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::path::PathBuf;
 
 /// Errors while reading a scene; each names the file and the problem.
@@ -61,6 +63,10 @@ pub struct Material {
     pub specular_color: Vec3,
     /// Beer–Lambert σ per channel inside a solid dielectric (`KHR_materials_volume`).
     pub sigma: Vec3,
+    /// Indices into `Scene::textures` (TEXCOORD_0).
+    pub base_color_texture: Option<u32>,
+    pub metallic_roughness_texture: Option<u32>,
+    pub emissive_texture: Option<u32>,
 }
 
 impl Material {
@@ -77,6 +83,9 @@ impl Material {
             specular: 0.0,
             specular_color: Vec3::ONE,
             sigma: Vec3::ZERO,
+            base_color_texture: None,
+            metallic_roughness_texture: None,
+            emissive_texture: None,
         }
     }
 
@@ -155,6 +164,8 @@ pub struct Triangle {
     pub p: [Vec3; 3],
     /// Shading normals (glTF `NORMAL`), world space, unit length.
     pub n: Option<[Vec3; 3]>,
+    /// Texture coordinates (`TEXCOORD_0`), uv (0, 0) the image's top-left corner.
+    pub uv: Option<[Vec2; 3]>,
     pub material: u32,
 }
 
@@ -173,6 +184,7 @@ pub struct Scene {
     pub path: PathBuf,
     pub triangles: Vec<Triangle>,
     pub materials: Vec<Material>,
+    pub textures: Vec<Texture>,
     pub point_lights: Vec<PointLight>,
     pub directional_lights: Vec<DirectionalLight>,
     pub spot_lights: Vec<SpotLight>,

@@ -1,0 +1,81 @@
+// Textures (baseColor, metallicRoughness, emissive) on TEXCOORD_0: RGBA8 texels in one buffer
+// (lavapipe has no binding arrays), glTF's wrap modes, bilinear unless the sampler says NEAREST,
+// sRGB decoded to linear before filtering (scene-semantics.md). uv (0, 0) is the image's
+// top-left corner; texel centres sit at (i + ½) / size.
+@group(0) @binding(10) var<storage, read> tex_info: array<TexInfo>;
+@group(0) @binding(11) var<storage, read> texels: array<u32>;
+// Two vec4 per triangle: (u0, v0, u1, v1), (u2, v2, –, –).
+@group(0) @binding(12) var<storage, read> tri_uvs: array<vec4f>;
+
+fn tri_uv(tri: u32, b1: f32, b2: f32) -> vec2f {
+    let a = tri_uvs[2u * tri];
+    let c = tri_uvs[2u * tri + 1u].xy;
+    return (1.0 - b1 - b2) * a.xy + b1 * a.zw + b2 * c;
+}
+
+fn srgb_decode(c: vec3f) -> vec3f {
+    return select(pow((c + 0.055) / 1.055, vec3f(2.4)), c / 12.92, c <= vec3f(0.04045));
+}
+
+fn wrap_texel(i: i32, n: i32, mode: u32) -> i32 {
+    if mode == 1u {
+        return clamp(i, 0, n - 1);
+    }
+    if mode == 2u {
+        let p = ((i % (2 * n)) + 2 * n) % (2 * n);
+        return select(2 * n - 1 - p, p, p < n);
+    }
+    return ((i % n) + n) % n;
+}
+
+fn tex_fetch(t: TexInfo, x: i32, y: i32) -> vec4f {
+    let xi = wrap_texel(x, i32(t.width), t.flags & 3u);
+    let yi = wrap_texel(y, i32(t.height), (t.flags >> 2u) & 3u);
+    var c = unpack4x8unorm(texels[t.offset + u32(yi) * t.width + u32(xi)]);
+    if (t.flags & TEX_SRGB) != 0u {
+        c = vec4f(srgb_decode(c.rgb), c.a);
+    }
+    return c;
+}
+
+fn tex_sample(id: u32, uv: vec2f) -> vec4f {
+    let t = tex_info[id];
+    let p = uv * vec2f(f32(t.width), f32(t.height));
+    if (t.flags & TEX_NEAREST) != 0u {
+        return tex_fetch(t, i32(floor(p.x)), i32(floor(p.y)));
+    }
+    let q = p - 0.5;
+    let q0 = floor(q);
+    let f = q - q0;
+    let x = i32(q0.x);
+    let y = i32(q0.y);
+    return mix(mix(tex_fetch(t, x, y), tex_fetch(t, x + 1, y), f.x), mix(tex_fetch(t, x, y + 1), tex_fetch(t, x + 1, y + 1), f.x), f.y);
+}
+
+// The material at a surface point: factors × textures.
+fn material_at(m_in: Material, tri: u32, b1: f32, b2: f32) -> Material {
+    var m = m_in;
+    if m.base_tex == NO_TEXTURE && m.mr_tex == NO_TEXTURE {
+        return m;
+    }
+    let uv = tri_uv(tri, b1, b2);
+    if m.base_tex != NO_TEXTURE {
+        m.base_color *= tex_sample(m.base_tex, uv).rgb;
+    }
+    if m.mr_tex != NO_TEXTURE {
+        let mr = tex_sample(m.mr_tex, uv);
+        m.metallic *= mr.b;
+        // α = roughness²: scale roughness (√α) by the G channel.
+        let r = sqrt(m.alpha) * mr.g;
+        m.alpha = r * r;
+    }
+    return m;
+}
+
+// The emissive texture's factor on Le at a surface point (1 without one).
+fn emission_scale(m: Material, tri: u32, b1: f32, b2: f32) -> vec3f {
+    if m.emissive_tex == NO_TEXTURE {
+        return vec3f(1.0);
+    }
+    return tex_sample(m.emissive_tex, tri_uv(tri, b1, b2)).rgb;
+}

@@ -1,0 +1,64 @@
+//! Texture lookup as scene-semantics.md defines it, through the renderer: an emissive 2×2
+//! texture on a quad filling the view. NEAREST: each quadrant shows one texel, uv (0, 0) at the
+//! image's top-left, sRGB decoded; bilinear + CLAMP: the centre is the mean of the decoded texels.
+
+mod common;
+
+use duality::render::RenderSettings;
+use duality::scene::texture::{srgb_to_linear, Texture, Wrap};
+use duality::scene::{mesh, Camera, Material, Triangle};
+use glam::{Vec2, Vec3};
+
+const TEXELS: [[u32; 3]; 4] = [[255, 0, 0], [0, 128, 0], [0, 0, 64], [200, 200, 200]]; // row-major, top row first
+
+fn scene(nearest: bool) -> duality::scene::Scene {
+    let texels = TEXELS.iter().map(|c| c[0] | c[1] << 8 | c[2] << 16 | 255 << 24).collect();
+    let tex = Texture { width: 2, height: 2, texels, wrap_s: Wrap::Clamp, wrap_t: Wrap::Clamp, nearest, srgb: true };
+    let mut m = Material::lambertian("screen", Vec3::ZERO).emissive(Vec3::ONE, false);
+    m.emissive_texture = Some(0);
+    // The quad at z = 0 facing +z; uv (0,0) at the top-left (x −1, y +1) as the camera sees it.
+    let (tl, tr, br, bl) = (Vec3::new(-1.0, 1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(-1.0, -1.0, 0.0));
+    let uv = |p: Vec3| Vec2::new((p.x + 1.0) / 2.0, (1.0 - p.y) / 2.0);
+    let tris = vec![
+        Triangle { p: [bl, br, tr], n: None, uv: Some([uv(bl), uv(br), uv(tr)]), material: 0 },
+        Triangle { p: [bl, tr, tl], n: None, uv: Some([uv(bl), uv(tr), uv(tl)]), material: 0 },
+    ];
+    // yfov such that the quad exactly fills a square image from z = 2.
+    let cam = Camera::look_at(Vec3::new(0.0, 0.0, 2.0), Vec3::ZERO, Vec3::Y, 2.0 * (0.5f32).atan());
+    let mut s = mesh::scene("texture test", tris, vec![m], vec![], Some(cam));
+    s.textures = vec![tex];
+    s
+}
+
+fn decoded(i: usize) -> Vec3 {
+    Vec3::from(TEXELS[i].map(|c| srgb_to_linear(c as f32 / 255.0)))
+}
+
+#[test]
+fn nearest_srgb_and_orientation() {
+    let gpu = common::gpu();
+    let s = RenderSettings { width: 16, height: 16, max_depth: 1, ..Default::default() };
+    let (film, stats) = common::render(&gpu, &scene(true), s, 4);
+    common::assert_finite(&film, &stats);
+    let m = film.mean();
+    // Pixel (4, 4) is in the top-left quadrant → texel 0, and so on.
+    for (k, (x, y)) in [(4, 4), (11, 4), (4, 11), (11, 11)].into_iter().enumerate() {
+        let got = m[y * 16 + x];
+        assert!((got - decoded(k)).abs().max_element() < 1e-4, "quadrant {k}: {got} vs texel {}", decoded(k));
+    }
+}
+
+#[test]
+fn bilinear_centre_is_the_mean_of_decoded_texels() {
+    let gpu = common::gpu();
+    // An odd image size puts a pixel centre on the quad's centre; many samples average the
+    // pixel footprint, which is symmetric about it: the bilinear mean there is the texel mean.
+    let s = RenderSettings { width: 17, height: 17, max_depth: 1, ..Default::default() };
+    let (film, _) = common::render(&gpu, &scene(false), s, 256);
+    let centre = film.mean()[8 * 17 + 8];
+    let want = (decoded(0) + decoded(1) + decoded(2) + decoded(3)) / 4.0;
+    assert!((centre - want).abs().max_element() < 2e-3, "centre {centre} vs mean of decoded texels {want}");
+    // Decoding after filtering would give a visibly different value.
+    let wrong = Vec3::from([0, 1, 2].map(|c| srgb_to_linear(TEXELS.iter().map(|t| t[c] as f32 / 255.0).sum::<f32>() / 4.0)));
+    assert!((wrong - want).abs().max_element() > 1e-2);
+}
