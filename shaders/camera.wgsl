@@ -52,6 +52,43 @@ fn raster_to_pixel(r: vec2f) -> u32 {
     return y * globals.width + x;
 }
 
+// Where a scene point x is seen from: a point on the lens (uniform, pdf 1 / lens area; the
+// pinhole for a zero aperture), and the raster position of the ray lens → x, found through its
+// focus-plane point (pbrt-v4 PerspectiveCamera::SampleWi). With the lens area cancelling
+// between We = 1 / (A_pixel · A_lens · cos⁴θ) and the lens pdf, a connection carries
+// β f |cos_x| / (A_pixel cos³θ r²) for a thin lens as for a pinhole.
+struct CameraConnection {
+    lens: vec3f,
+    raster: vec2f,
+    cos_theta: f32,
+    ok: bool,
+}
+
+fn camera_connect(x: vec3f, u_lens: vec2f) -> CameraConnection {
+    var c = CameraConnection(globals.cam_pos, vec2f(0.0), 0.0, false);
+    if THIN_LENS && globals.lens_radius > 0.0 {
+        let l = globals.lens_radius * sample_concentric_disk(u_lens);
+        c.lens = globals.cam_pos + l.x * globals.cam_right + l.y * globals.cam_up;
+        let w = normalize(x - c.lens);
+        let cw = dot(w, globals.cam_forward);
+        if !(cw > 0.0) {
+            return c;
+        }
+        // The focus-plane point on the ray, projected through the lens centre.
+        let q = c.lens + w * (globals.focus_distance / cw);
+        let h = camera_project(normalize(q - globals.cam_pos));
+        c.raster = h.raster;
+        c.ok = h.ok;
+        c.cos_theta = cw;
+        return c;
+    }
+    let h = camera_project(normalize(x - globals.cam_pos));
+    c.raster = h.raster;
+    c.cos_theta = h.cos_theta;
+    c.ok = h.ok;
+    return c;
+}
+
 // Solid-angle pdf of the camera ray through direction cos θ (per pixel sample).
 fn camera_pdf_w(cos_theta: f32) -> f32 {
     return 1.0 / (globals.pixel_area * cos_theta * cos_theta * cos_theta);

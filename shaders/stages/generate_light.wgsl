@@ -34,7 +34,11 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     if !BDPT && !e.is_delta && !e.is_infinite {
-        connect_light_point(e, slot);
+        var u_lens = vec2f(0.5);
+        if THIN_LENS {
+            u_lens = rng_next2(&rng);
+        }
+        connect_light_point(e, slot, u_lens);
     }
     path.origin = offset_ray_origin(e.p, e.p_err, e.n, e.dir);
     path.dir = e.dir;
@@ -46,24 +50,24 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
 }
 
 // s = 1, t = 1: Le(y → camera) · G · We / (pmf · pdf_pos), as a splat (weight 1: light tracing).
-fn connect_light_point(e: EmissionSample, slot: u32) {
-    let to_cam = globals.cam_pos - e.p;
+fn connect_light_point(e: EmissionSample, slot: u32, u_lens: vec2f) {
+    let ch = camera_connect(e.p, u_lens);
+    if !ch.ok {
+        return;
+    }
+    let to_cam = ch.lens - e.p;
     let r2 = dot(to_cam, to_cam);
     if !(r2 > 0.0) {
         return;
     }
     let w_cam = to_cam / sqrt(r2);
-    let ch = camera_project(-w_cam);
-    if !ch.ok {
-        return;
-    }
     if !light_face_emits(e, w_cam) {
         return;
     }
     let cos_l = abs(dot(e.n, w_cam));
     let origin = offset_ray_origin(e.p, e.p_err, e.n, w_cam);
     let c = e.le * cos_l / (e.pdf_pos * globals.pixel_area * ch.cos_theta * ch.cos_theta * ch.cos_theta * r2 * globals.light_paths);
-    push_connection(ConnectionRay(origin, 1.0 - 1e-4, globals.cam_pos - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0, 0u, 0u, 0u));
+    push_connection(ConnectionRay(origin, 1.0 - 1e-4, ch.lens - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0, 0u, 0u, 0u));
 }
 
 // Whether the emitter sampled by `e` sends light along w (front face only unless double-sided).

@@ -37,13 +37,17 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
             LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, 0u);
         vertex_count[p] = k;
     }
+    var rng = path.rng;
     if !delta && k <= globals.max_depth {
-        connect_to_camera(path, si, m, wo);
+        var u_lens = vec2f(0.5);
+        if THIN_LENS {
+            u_lens = rng_next2(&rng);
+        }
+        connect_to_camera(path, si, m, wo, u_lens);
     }
     if k + 1u > globals.max_depth {
         return;
     }
-    var rng = path.rng;
     let u_lobe = rng_next(&rng);
     let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), true);
     if !bs.ok {
@@ -71,17 +75,17 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
 }
 
 // t = 1 [tech. rep. (46)-(47)]: splat β · f · We-factor into the pixel the vertex projects to.
-fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f) {
-    let to_cam = globals.cam_pos - si.p;
+fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f, u_lens: vec2f) {
+    let ch = camera_connect(si.p, u_lens);
+    if !ch.ok {
+        return;
+    }
+    let to_cam = ch.lens - si.p;
     let r2 = dot(to_cam, to_cam);
     if !(r2 > 0.0) {
         return;
     }
     let w_cam = to_cam / sqrt(r2);
-    let ch = camera_project(-w_cam);
-    if !ch.ok {
-        return;
-    }
     let f = bsdf_eval(m, wo, w_cam, si.ng, si.ns, true);
     if !(max3(f) > 0.0) {
         return;
@@ -96,5 +100,5 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;
     let c = path.beta * f * (w / (globals.pixel_area * c3 * r2 * globals.light_paths));
     let o = offset_ray_origin(si.p, si.p_err, si.ng, w_cam);
-    push_connection(ConnectionRay(o, 1.0 - 1e-4, globals.cam_pos - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w, 0u, 0u, 0u));
+    push_connection(ConnectionRay(o, 1.0 - 1e-4, ch.lens - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w, 0u, 0u, 0u));
 }

@@ -104,9 +104,6 @@ impl Renderer {
         }
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
-        if bidirectional && !camera.is_pinhole() {
-            bail!("--integrator {integrator}: the thin-lens camera is supported by pt only (its importance is not implemented yet)");
-        }
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
         // m ≥ 1 with k + m ≤ D.
         let max_lv = if integrator == Integrator::Bdpt { settings.max_depth.saturating_sub(1).max(1) } else { 1 };
