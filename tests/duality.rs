@@ -183,13 +183,13 @@ fn textured_scene_pt_lt_bdpt_agree() {
     compare(&scene, "textured box", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
 }
 
-/// A thin-lens camera (aperture 3 cm, focused on the back wall): light tracing and BDPT sample
+/// A thin-lens camera (aperture 15 cm, focused in front of the boxes: everything blurred): light tracing and BDPT sample
 /// a point on the lens for t = 1 (pbrt-v4's SampleWi).
 #[test]
 fn thin_lens_pt_lt_bdpt_agree() {
     let mut scene = common::cornell_box();
-    scene.cameras[0].aperture_radius = 0.03;
-    scene.cameras[0].focus_distance = 1.3;
+    scene.cameras[0].aperture_radius = 0.15;
+    scene.cameras[0].focus_distance = 0.9;
     assert!(scene.features().thin_lens);
     compare(&scene, "thin lens", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
 }
