@@ -15,8 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;
 
-const THETA_BINS: usize = 80;
-const PHI_BINS: usize = 160;
+use common::chi2::{bin_of, chi2_sf, PHI_BINS, THETA_BINS};
 const SAMPLES: usize = 1 << 20;
 
 fn dir(theta_deg: f64) -> Vec3 {
@@ -26,38 +25,6 @@ fn dir(theta_deg: f64) -> Vec3 {
 
 fn query(wo: Vec3, n: Vec3, u: [f32; 3], wi: Vec3, mode: u32, importance: bool) -> BsdfQuery {
     BsdfQuery { wo: wo.into(), mode, wi: wi.into(), importance: importance as u32, u, ng: n.into(), ns: n.into(), ..Default::default() }
-}
-
-fn bin_of(w: [f32; 3]) -> usize {
-    let z = (w[2] as f64).clamp(-1.0, 1.0);
-    let theta = z.acos();
-    let mut phi = (w[1] as f64).atan2(w[0] as f64);
-    if phi < 0.0 {
-        phi += 2.0 * PI;
-    }
-    let t = ((theta / PI * THETA_BINS as f64) as usize).min(THETA_BINS - 1);
-    let p = ((phi / (2.0 * PI) * PHI_BINS as f64) as usize).min(PHI_BINS - 1);
-    t * PHI_BINS + p
-}
-
-/// Upper tail of χ²_k (Wilson–Hilferty; k here is in the hundreds to thousands).
-fn chi2_sf(x: f64, k: f64) -> f64 {
-    let z = ((x / k).powf(1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / (2.0 / (9.0 * k)).sqrt();
-    0.5 * erfc(z / std::f64::consts::SQRT_2)
-}
-
-fn erfc(x: f64) -> f64 {
-    // Numerical Recipes' erfcc, |error| < 1.2e-7.
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t * (-z * z - 1.26551223
-        + t * (1.00002368 + t * (0.37409196 + t * (0.09678418 + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
-        .exp();
-    if x >= 0.0 {
-        r
-    } else {
-        2.0 - r
-    }
 }
 
 struct Case {
@@ -168,27 +135,8 @@ fn sampling_matches_pdf_chi_square() {
         let total: f64 = mass.iter().sum();
         assert!(total <= 1.0 + 2e-2, "{}: pdf integrates to {total}", c.name);
         let expected: Vec<f64> = mass.iter().map(|m| m * SAMPLES as f64).collect();
-        // Merge sparse cells (expected < 5) into one; the delta/failed samples are one more cell.
-        let (mut chi2, mut cells) = (0.0f64, 0.0f64);
-        let (mut pooled_o, mut pooled_e) = (0.0f64, 0.0f64);
-        for (o, e) in observed.iter().zip(&expected) {
-            if *e < 5.0 {
-                pooled_o += o;
-                pooled_e += e;
-            } else {
-                chi2 += (o - e) * (o - e) / e;
-                cells += 1.0;
-            }
-        }
-        pooled_o += other;
-        pooled_e += (SAMPLES as f64 - total * SAMPLES as f64).max(0.0);
-        if pooled_e >= 5.0 {
-            chi2 += (pooled_o - pooled_e) * (pooled_o - pooled_e) / pooled_e;
-            cells += 1.0;
-        } else if pooled_o > 20.0 {
-            failures.push(format!("{}: {pooled_o} samples where the pdf expects {pooled_e:.1}", c.name));
-        }
-        let p = chi2_sf(chi2, (cells - 1.0).max(1.0));
+        // Sparse cells (expected < 5) pooled; the delta/failed samples are one more cell.
+        let (chi2, cells, p) = common::chi2::test(&observed, &expected, other, (SAMPLES as f64 - total * SAMPLES as f64).max(0.0f64));
         if p < alpha {
             let file = dump(&c.name, &observed, &expected);
             failures.push(format!("{}: χ² = {chi2:.1} on {cells} cells, p = {p:.2e} < {alpha:.1e} (histograms: {file})", c.name));

@@ -227,6 +227,27 @@ pub struct BsdfResult {
     pub pdf_eval: f32,
 }
 
+/// Light-sampling test-kernel query and result (shaders/tests/light_probe.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct LightQuery {
+    pub p: [f32; 3],
+    pub mode: u32,
+    pub u: [f32; 3],
+    pub u_sel: f32,
+    pub dir: [f32; 3],
+    pub pad: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct LightResult {
+    pub dir: [f32; 3],
+    pub pdf: f32,
+    pub li: [f32; 3],
+    pub delta: u32,
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct FilmPixel {
@@ -287,5 +308,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(TestRay, "TestRay", [o, t_max, d, any_hit]),
         layout_of!(BsdfQuery, "BsdfQuery", [wo, mode, wi, importance, u, pad0, ng, pad1, ns, pad2]),
         layout_of!(BsdfResult, "BsdfResult", [wi, pdf, weight, flags, f, pdf_eval]),
+        layout_of!(LightQuery, "LightQuery", [p, mode, u, u_sel, dir, pad]),
+        layout_of!(LightResult, "LightResult", [dir, pdf, li, delta]),
     ]
 }

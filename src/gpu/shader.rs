@@ -47,6 +47,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "stages/splat",
     "tests/trace_rays",
     "tests/bsdf_probe",
+    "tests/light_probe",
 ];
 
 pub fn module(name: &str) -> &'static str {

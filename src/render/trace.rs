@@ -2,7 +2,7 @@
 //! (shaders/tests/trace_rays.wgsl: a test entry point over the library function).
 
 use super::scene_gpu::{bind_all, storage_buffer, SceneGpu};
-use crate::gpu::layout::{self, BsdfQuery, BsdfResult, Globals, Hit, TestRay, WORKGROUP};
+use crate::gpu::layout::{self, BsdfQuery, BsdfResult, Globals, Hit, LightQuery, LightResult, TestRay, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
 use anyhow::Result;
 
@@ -106,6 +106,72 @@ pub fn bsdf_queries(gpu: &Gpu, material: &layout::Material, queries: &[BsdfQuery
         }
         gpu.queue.submit([enc.finish()]);
         out.extend(readback::read::<BsdfResult>(device, &gpu.queue, &r, chunk.len())?);
+    }
+    Ok(out)
+}
+
+/// Runs light-sampling queries against a GPU scene (its lights, alias table and environment),
+/// through the renderer's own sample_li / env_pdf (shaders/tests/light_probe.wgsl).
+pub fn light_queries(gpu: &Gpu, scene: &SceneGpu, queries: &[LightQuery]) -> Result<Vec<LightResult>> {
+    let device = &gpu.device;
+    let globals = Globals {
+        tri_count: scene.tri_count,
+        light_count: scene.lights.len() as u32,
+        env_light: scene.env_light,
+        env_width: scene.env_size.0,
+        env_height: scene.env_size.1,
+        ..Default::default()
+    };
+    gpu.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
+    let mut mods = vec!["types", "bindings_scene"];
+    mods.extend(scene.feature_modules());
+    mods.extend(["math", "sampling", "bvh", "lights", "tests/light_probe"]);
+    let src = shader::compose(&mods);
+    let constants = shader::declared_overrides(&src, &scene.overrides());
+    let io_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("light probe"),
+        entries: &[0u32, 1].map(|b| wgpu::BindGroupLayoutEntry {
+            binding: b,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: b == 0 },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }),
+    });
+    let pipeline = gpu.checked("building light_probe", || {
+        let module = shader::create_module(device, "light_probe", &src);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: None,
+            bind_group_layouts: &[Some(&scene.layout), Some(&io_layout)],
+            immediate_size: 0,
+        });
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("light_probe"),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some("light_probe"),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false },
+            cache: None,
+        })
+    })?;
+    let mut out = Vec::with_capacity(queries.len());
+    for chunk in queries.chunks(1 << 22) {
+        let q = storage_buffer(device, "light queries", chunk, wgpu::BufferUsages::empty());
+        let r = storage_buffer(device, "light results", &vec![LightResult::default(); chunk.len()], wgpu::BufferUsages::empty());
+        let group = bind_all(device, "light probe", &io_layout, &[&q, &r]);
+        let mut enc = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &scene.bind_group, &[]);
+            pass.set_bind_group(1, &group, &[]);
+            pass.dispatch_workgroups((chunk.len() as u32).div_ceil(WORKGROUP), 1, 1);
+        }
+        gpu.queue.submit([enc.finish()]);
+        out.extend(readback::read::<LightResult>(device, &gpu.queue, &r, chunk.len())?);
     }
     Ok(out)
 }

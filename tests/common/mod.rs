@@ -146,3 +146,125 @@ pub fn assert_same_estimate(a: &Estimate, b: &Estimate, block: u32, tests: f64, 
     }
     assert!(worst.0 < z_crit, "{what}: {} (bound {z_crit:.2})", worst.1);
 }
+
+/// χ² machinery over directions on the sphere (pbrt's 80 × 160 (θ, φ) bins).
+pub mod chi2 {
+    use std::f64::consts::PI;
+
+    pub const THETA_BINS: usize = 80;
+    pub const PHI_BINS: usize = 160;
+
+    pub fn bin_of(w: [f32; 3]) -> usize {
+        let z = (w[2] as f64).clamp(-1.0, 1.0);
+        let theta = z.acos();
+        let mut phi = (w[1] as f64).atan2(w[0] as f64);
+        if phi < 0.0 {
+            phi += 2.0 * PI;
+        }
+        let t = ((theta / PI * THETA_BINS as f64) as usize).min(THETA_BINS - 1);
+        let p = ((phi / (2.0 * PI) * PHI_BINS as f64) as usize).min(PHI_BINS - 1);
+        t * PHI_BINS + p
+    }
+
+    /// Upper tail of χ²_k (Wilson–Hilferty; k here is in the hundreds to thousands).
+    pub fn chi2_sf(x: f64, k: f64) -> f64 {
+        let z = ((x / k).powf(1.0 / 3.0) - (1.0 - 2.0 / (9.0 * k))) / (2.0 / (9.0 * k)).sqrt();
+        0.5 * erfc(z / std::f64::consts::SQRT_2)
+    }
+
+    pub fn erfc(x: f64) -> f64 {
+        // Numerical Recipes' erfcc, |error| < 1.2e-7.
+        let z = x.abs();
+        let t = 1.0 / (1.0 + 0.5 * z);
+        let r = t * (-z * z - 1.26551223
+            + t * (1.00002368 + t * (0.37409196 + t * (0.09678418 + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
+            .exp();
+        if x >= 0.0 {
+            r
+        } else {
+            2.0 - r
+        }
+    }
+
+
+    /// Centre directions of the 4 × 4 sub-cells of every bin, with their solid angles.
+    pub fn subcells() -> Vec<([f32; 3], f64, usize)> {
+        let sub = 4;
+        let (dt, dp) = (PI / THETA_BINS as f64, 2.0 * PI / PHI_BINS as f64);
+        let mut out = Vec::with_capacity(THETA_BINS * PHI_BINS * sub * sub);
+        for t in 0..THETA_BINS {
+            for p in 0..PHI_BINS {
+                for i in 0..sub {
+                    for j in 0..sub {
+                        let theta = (t as f64 + (i as f64 + 0.5) / sub as f64) * dt;
+                        let phi = (p as f64 + (j as f64 + 0.5) / sub as f64) * dp;
+                        let w = [(theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32];
+                        out.push((w, theta.sin() * dt * dp / (sub * sub) as f64, t * PHI_BINS + p));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// ∫ pdf over every bin: 4 × 4 midpoints find where the pdf lives; there (and next to it,
+    /// where an edge of its support may cross unseen) 32 × 32, so edges cost no accuracy.
+    pub fn integrate_bins(pdf: impl Fn([f32; 3]) -> f64) -> Vec<f64> {
+        let (dt, dp) = (PI / THETA_BINS as f64, 2.0 * PI / PHI_BINS as f64);
+        let mut out = vec![0.0; THETA_BINS * PHI_BINS];
+        let cell = |t: usize, p: usize, sub: usize| -> (f64, usize) {
+            let (mut sum, mut zeros) = (0.0, 0);
+            for i in 0..sub {
+                for j in 0..sub {
+                    let theta = (t as f64 + (i as f64 + 0.5) / sub as f64) * dt;
+                    let phi = (p as f64 + (j as f64 + 0.5) / sub as f64) * dp;
+                    let w = [(theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32];
+                    let v = pdf(w);
+                    zeros += (v == 0.0) as usize;
+                    sum += v * theta.sin() * dt * dp / (sub * sub) as f64;
+                }
+            }
+            (sum, zeros)
+        };
+        let mut live = vec![false; THETA_BINS * PHI_BINS];
+        for t in 0..THETA_BINS {
+            for p in 0..PHI_BINS {
+                live[t * PHI_BINS + p] = cell(t, p, 4).1 < 16;
+            }
+        }
+        for t in 0..THETA_BINS {
+            for p in 0..PHI_BINS {
+                let near = (t.saturating_sub(1)..=(t + 1).min(THETA_BINS - 1))
+                    .any(|a| [p + PHI_BINS - 1, p, p + 1].iter().any(|b| live[a * PHI_BINS + b % PHI_BINS]));
+                if near {
+                    out[t * PHI_BINS + p] = cell(t, p, 32).0;
+                }
+            }
+        }
+        out
+    }
+
+    /// χ² test of observed bin counts (plus `other`, samples outside the binned density: delta or
+    /// failed) against expected ones (plus `other_expected`); sparse cells (< 5) are pooled.
+    /// Returns (χ², cells, p-value).
+    pub fn test(observed: &[f64], expected: &[f64], other: f64, other_expected: f64) -> (f64, f64, f64) {
+        let (mut chi2, mut cells) = (0.0f64, 0.0f64);
+        let (mut po, mut pe) = (other, other_expected);
+        for (o, e) in observed.iter().zip(expected) {
+            if *e < 5.0 {
+                po += o;
+                pe += e;
+            } else {
+                chi2 += (o - e) * (o - e) / e;
+                cells += 1.0;
+            }
+        }
+        if pe >= 5.0 {
+            chi2 += (po - pe) * (po - pe) / pe;
+            cells += 1.0;
+        } else if po > 20.0 {
+            return (f64::INFINITY, cells, 0.0);
+        }
+        (chi2, cells, chi2_sf(chi2, (cells - 1.0).max(1.0)))
+    }
+}
