@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;
 
-use common::chi2::{bin_of, chi2_sf, PHI_BINS, THETA_BINS};
+use common::chi2::{bin_of, PHI_BINS, THETA_BINS};
 const SAMPLES: usize = 1 << 20;
 
 fn dir(theta_deg: f64) -> Vec3 {
@@ -93,18 +93,6 @@ fn expected_mass(gpu: &duality::gpu::Gpu, c: &Case) -> Vec<f64> {
     mass
 }
 
-fn dump(name: &str, observed: &[f64], expected: &[f64]) -> String {
-    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("chi2");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join(format!("{}.csv", name.replace([' ', ',', '°'], "_")));
-    let mut s = String::from("theta_bin,phi_bin,observed,expected\n");
-    for (k, (o, e)) in observed.iter().zip(expected).enumerate() {
-        s += &format!("{},{},{o},{e}\n", k / PHI_BINS, k % PHI_BINS);
-    }
-    std::fs::write(&file, s).unwrap();
-    file.display().to_string()
-}
-
 #[test]
 fn sampling_matches_pdf_chi_square() {
     let gpu = common::gpu();
@@ -138,7 +126,7 @@ fn sampling_matches_pdf_chi_square() {
         // Sparse cells (expected < 5) pooled; the delta/failed samples are one more cell.
         let (chi2, cells, p) = common::chi2::test(&observed, &expected, other, (SAMPLES as f64 - total * SAMPLES as f64).max(0.0f64));
         if p < alpha {
-            let file = dump(&c.name, &observed, &expected);
+            let file = common::chi2::dump(&c.name, &observed, &expected);
             failures.push(format!("{}: χ² = {chi2:.1} on {cells} cells, p = {p:.2e} < {alpha:.1e} (histograms: {file})", c.name));
         }
     }

@@ -31,8 +31,6 @@ fn run(rr: bool, max_depth: u32, expected: f64) {
     let spp = 64;
     let (film, stats) = common::render(&gpu, &scene, settings, spp);
     common::assert_finite(&film, &stats);
-    let n = spp as f64;
-    let pixels = film.sum.len() as f64;
     // Per channel: a global z over all samples, then 8×8-pixel blocks with a Bonferroni-corrected
     // bound. Blocks, not single pixels: with roulette the samples are skewed, and 64 of them are
     // too few for a per-pixel normal approximation; 4096 per block are plenty.

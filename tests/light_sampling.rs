@@ -66,7 +66,10 @@ fn area_and_point_light_sampling_matches_pdf() {
     let expected: Vec<f64> = chi2::integrate_bins(pdf).iter().map(|m| m * SAMPLES as f64).collect();
     let (x2, cells, pv) = chi2::test(&observed, &expected, delta, point_pmf * SAMPLES as f64);
     assert!(cells > 20.0, "too few cells ({cells})");
-    assert!(pv >= ALPHA, "area/point light sampling: χ² = {x2:.1} on {cells} cells, p = {pv:.2e}");
+    if pv < ALPHA {
+        let file = chi2::dump("area and point lights", &observed, &expected);
+        panic!("area/point light sampling: χ² = {x2:.1} on {cells} cells, p = {pv:.2e} (histograms: {file})");
+    }
 }
 
 /// Binned in the map's own (u, v) (scene-semantics.md's mapping), 2 × 2 bins per texel: the
@@ -115,5 +118,8 @@ fn environment_sampling_matches_pdf() {
     assert!((total - 1.0).abs() < 1e-3, "the environment pdf integrates to {total}");
     let (x2, n, pv) = chi2::test(&observed, &expected, other, (1.0 - total).max(0.0) * SAMPLES as f64);
     assert!(n > 1000.0, "too few cells ({n})");
-    assert!(pv >= ALPHA, "environment sampling: χ² = {x2:.1} on {n} cells, p = {pv:.2e}");
+    if pv < ALPHA {
+        let file = chi2::dump("environment", &observed, &expected);
+        panic!("environment sampling: χ² = {x2:.1} on {n} cells, p = {pv:.2e} (histograms: {file})");
+    }
 }

@@ -244,6 +244,19 @@ pub mod chi2 {
         out
     }
 
+    /// Writes observed and expected histograms (CSV) for a failed test; returns the file.
+    pub fn dump(name: &str, observed: &[f64], expected: &[f64]) -> String {
+        let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("chi2");
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join(format!("{}.csv", name.replace([' ', ',', '°', '/'], "_")));
+        let mut s = String::from("bin,observed,expected\n");
+        for (k, (o, e)) in observed.iter().zip(expected).enumerate() {
+            s += &format!("{k},{o},{e}\n");
+        }
+        std::fs::write(&file, s).unwrap();
+        file.display().to_string()
+    }
+
     /// χ² test of observed bin counts (plus `other`, samples outside the binned density: delta or
     /// failed) against expected ones (plus `other_expected`); sparse cells (< 5) are pooled.
     /// Returns (χ², cells, p-value).
