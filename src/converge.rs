@@ -57,6 +57,12 @@ pub fn converge(gpu: &Gpu, scene: &Scene, settings: &RenderSettings, reference: 
     let halves = reference.is_none();
     let mut a = Renderer::new(gpu, scene, settings.clone())?;
     let mut b = if halves { Some(Renderer::new(gpu, scene, RenderSettings { seed: settings.seed.wrapping_add(1), ..settings.clone() })?) } else { None };
+    // Warm-up: the driver may compile pipelines at their first dispatch; that is not rendering time.
+    for r in std::iter::once(&mut a).chain(b.as_mut()) {
+        r.render_samples(1);
+        r.wait()?;
+        r.clear();
+    }
     let mut seconds = 0.0;
     let mut out = Vec::new();
     let mut image = Vec::new();
