@@ -20,3 +20,35 @@ fn connection_between(p: vec3f, p_err: vec3f, n_p: vec3f, q: vec3f, q_err: vec3f
     let t = offset_ray_origin(q, q_err, n_q, o - q);
     return array<vec3f, 2>(o, t - o);
 }
+
+// Extends subpath p past vertex si: samples the BSDF (importance transport for light subpaths),
+// updates the MIS quantities, applies Russian roulette, and queues the continuation ray.
+fn extend_subpath(p: u32, path_in: SubpathState, m: Material, si: Interaction, wo: vec3f, importance: bool) {
+    var path = path_in;
+    var rng = path.rng;
+    let u_lobe = rng_next(&rng);
+    let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), importance);
+    if !bs.ok {
+        return;
+    }
+    advance_mis(&path, m, si, wo, bs);
+    path.beta *= bs.weight;
+    if path.length >= globals.rr_depth {
+        // pbrt-v4: survive with probability max component of the throughput.
+        let q = max(0.0, 1.0 - max3(path.beta));
+        if rng_next(&rng) < q {
+            return;
+        }
+        path.beta /= 1.0 - q;
+    }
+    if !(max3(path.beta) > 0.0) || !is_finite3(path.beta) {
+        return;
+    }
+    path.rng = rng;
+    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
+    path.dir = bs.wi;
+    path.length += 1u;
+    paths[p] = path;
+    let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
+    queue_out[n] = p;
+}

@@ -12,3 +12,4 @@ pub mod metrics;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod viewer;

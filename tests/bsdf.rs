@@ -13,7 +13,6 @@ use duality::scene::Material;
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
-use std::f64::consts::PI;
 
 use common::chi2::{bin_of, PHI_BINS, THETA_BINS};
 const SAMPLES: usize = 1 << 20;
@@ -66,29 +65,14 @@ fn sample_all(gpu: &duality::gpu::Gpu, c: &Case, importance: bool, seed: u64) ->
     bsdf_queries(gpu, &c.material, &q).unwrap()
 }
 
-/// ∫ pdf over each bin (4×4 midpoint points per bin, sin θ dθ dφ).
+/// ∫ pdf over each bin (4×4 midpoints per bin, sin θ dθ dφ), through the GPU's pdf().
 fn expected_mass(gpu: &duality::gpu::Gpu, c: &Case) -> Vec<f64> {
-    let sub = 4;
-    let (dt, dp) = (PI / THETA_BINS as f64, 2.0 * PI / PHI_BINS as f64);
-    let mut q = Vec::with_capacity(THETA_BINS * PHI_BINS * sub * sub);
-    let mut weights = Vec::with_capacity(q.capacity());
-    for t in 0..THETA_BINS {
-        for p in 0..PHI_BINS {
-            for i in 0..sub {
-                for j in 0..sub {
-                    let theta = (t as f64 + (i as f64 + 0.5) / sub as f64) * dt;
-                    let phi = (p as f64 + (j as f64 + 0.5) / sub as f64) * dp;
-                    let wi = Vec3::new((theta.sin() * phi.cos()) as f32, (theta.sin() * phi.sin()) as f32, theta.cos() as f32);
-                    q.push(query(c.wo, c.n, [0.0; 3], wi, 1, false));
-                    weights.push(theta.sin() * dt * dp / (sub * sub) as f64);
-                }
-            }
-        }
-    }
+    let cells = common::chi2::subcells();
+    let q: Vec<BsdfQuery> = cells.iter().map(|(w, _, _)| query(c.wo, c.n, [0.0; 3], Vec3::from(*w), 1, false)).collect();
     let r = bsdf_queries(gpu, &c.material, &q).unwrap();
     let mut mass = vec![0.0; THETA_BINS * PHI_BINS];
-    for (k, (res, w)) in r.iter().zip(&weights).enumerate() {
-        mass[k / (sub * sub)] += res.pdf_eval as f64 * w;
+    for ((_, dw, bin), res) in cells.iter().zip(&r) {
+        mass[*bin] += res.pdf_eval as f64 * dw;
     }
     mass
 }

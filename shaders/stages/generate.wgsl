@@ -3,15 +3,7 @@
 fn generate(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
     if i == 0u {
-        // The *_NEXT queues are empty here: every advance leaves them so (and buffers start zeroed),
-        // and other invocations of this stage may already be pushing connections into them.
-        atomicStore(&counters[Q_RAYS], batch.batch_size);
-        dispatch_args[0] = workgroups(batch.batch_size);
-        dispatch_args[1] = 1u;
-        dispatch_args[2] = 1u;
-        dispatch_args[3] = 0u;
-        dispatch_args[4] = 1u;
-        dispatch_args[5] = 1u;
+        start_queues(batch.batch_size);
     }
     if i >= batch.batch_size {
         return;

@@ -126,28 +126,6 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     }
 
     // Extend.
-    let u_lobe = rng_next(&rng);
-    let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), false);
-    if !bs.ok {
-        return;
-    }
-    advance_mis(&path, m, si, wo, bs);
-    path.beta *= bs.weight;
-    if path.length >= globals.rr_depth {
-        let q = max(0.0, 1.0 - max3(path.beta));
-        if rng_next(&rng) < q {
-            return;
-        }
-        path.beta /= 1.0 - q;
-    }
-    if !(max3(path.beta) > 0.0) || !is_finite3(path.beta) {
-        return;
-    }
     path.rng = rng;
-    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
-    path.dir = bs.wi;
-    path.length += 1u;
-    paths[p] = path;
-    let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
-    queue_out[n] = p;
+    extend_subpath(p, path, m, si, wo, false);
 }

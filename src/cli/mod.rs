@@ -31,6 +31,8 @@ enum Command {
     Reference(accuracy::ReferenceArgs),
     /// Error against time for each integrator (or a knob sweep): CSV, log-log plot, equal-time images.
     Converge(accuracy::ConvergeArgs),
+    /// Open a window that shows the render converging (egui on the same GPU pipeline).
+    View(crate::viewer::ViewArgs),
 }
 
 #[derive(Args, Clone)]
@@ -138,6 +140,7 @@ pub fn run() -> Result<()> {
         Command::Bench(a) => bench(a),
         Command::Reference(a) => accuracy::reference(a),
         Command::Converge(a) => accuracy::converge_cmd(a),
+        Command::View(a) => crate::viewer::run(a),
     }
 }
 

@@ -7,6 +7,7 @@ use std::sync::{Arc, Mutex};
 pub struct Gpu {
     /// Validation errors raised outside an error scope (wgpu's default would panic).
     pub errors: Arc<Mutex<Vec<String>>>,
+    pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
@@ -16,11 +17,23 @@ pub struct Gpu {
 
 impl Gpu {
     pub fn new() -> Result<Gpu> {
+        Self::request(&Self::instance(), None)
+    }
+
+    /// Primary backends unless WGPU_BACKEND says otherwise: GL would add a second llvmpipe.
+    pub fn instance() -> wgpu::Instance {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        // Primary backends unless WGPU_BACKEND says otherwise: GL would add a second llvmpipe.
         desc.backends = wgpu::Backends::PRIMARY;
-        let instance = wgpu::Instance::new(desc.with_env());
-        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(&instance, None)).map_err(|e| {
+        wgpu::Instance::new(desc.with_env())
+    }
+
+    /// A device on an adapter that can present to `surface` (the viewer's window).
+    pub fn for_surface(instance: &wgpu::Instance, surface: &wgpu::Surface) -> Result<Gpu> {
+        Self::request(instance, Some(surface))
+    }
+
+    fn request(instance: &wgpu::Instance, surface: Option<&wgpu::Surface>) -> Result<Gpu> {
+        let adapter = pollster::block_on(wgpu::util::initialize_adapter_from_env_or_default(instance, surface)).map_err(|e| {
             anyhow!(
                 "no GPU adapter found ({e}). Duality needs a Vulkan driver; without a GPU install Mesa's \
                  lavapipe: apt-get install -y mesa-vulkan-drivers"
@@ -49,7 +62,7 @@ impl Gpu {
                 v.push(format!("{e:?}"));
             }
         }));
-        Ok(Gpu { errors, device, queue, info, limits, timestamps })
+        Ok(Gpu { errors, adapter, device, queue, info, limits, timestamps })
     }
 
     pub fn describe(&self) -> String {

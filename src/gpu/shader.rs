@@ -45,6 +45,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "stages/generate_camera",
     "stages/shade_camera",
     "stages/splat",
+    "display",
     "tests/trace_rays",
     "tests/bsdf_probe",
     "tests/light_probe",

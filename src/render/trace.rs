@@ -6,6 +6,38 @@ use crate::gpu::layout::{self, BsdfQuery, BsdfResult, Globals, Hit, LightQuery, 
 use crate::gpu::{readback, shader, Gpu};
 use anyhow::Result;
 
+/// A storage layout for a test kernel's own buffers: `read_only[i]` for binding i.
+fn probe_layout(device: &wgpu::Device, label: &str, read_only: &[bool]) -> wgpu::BindGroupLayout {
+    let entries: Vec<_> = read_only
+        .iter()
+        .enumerate()
+        .map(|(b, &ro)| wgpu::BindGroupLayoutEntry {
+            binding: b as u32,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Storage { read_only: ro }, has_dynamic_offset: false, min_binding_size: None },
+            count: None,
+        })
+        .collect();
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
+}
+
+/// A test kernel's pipeline, built inside an error scope.
+fn probe_pipeline(gpu: &Gpu, entry: &str, src: &str, layouts: &[Option<&wgpu::BindGroupLayout>], constants: &[(&str, f64)]) -> Result<wgpu::ComputePipeline> {
+    let device = &gpu.device;
+    gpu.checked(&format!("building {entry}"), || {
+        let module = shader::create_module(device, entry, src);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: None, bind_group_layouts: layouts, immediate_size: 0 });
+        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(entry),
+            layout: Some(&layout),
+            module: &module,
+            entry_point: Some(entry),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, zero_initialize_workgroup_memory: false },
+            cache: None,
+        })
+    })
+}
+
 pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<Hit>> {
     let device = &gpu.device;
     let globals = Globals { tri_count: scene.tri_count, ..Default::default() };
@@ -14,35 +46,8 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
     mods.extend(scene.feature_modules());
     mods.extend(["math", "bvh", "tests/trace_rays"]);
     let src = shader::compose(&mods);
-    let io_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("test rays"),
-        entries: &[0u32, 1].map(|b| wgpu::BindGroupLayoutEntry {
-            binding: b,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: b == 0 },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        }),
-    });
-    let pipeline = gpu.checked("building trace_rays", || {
-        let module = shader::create_module(device, "trace_rays", &src);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: None,
-            bind_group_layouts: &[Some(&scene.layout), Some(&io_layout)],
-            immediate_size: 0,
-        });
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("trace_rays"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("trace_rays"),
-            compilation_options: Default::default(),
-            cache: None,
-        })
-    })?;
+    let io_layout = probe_layout(device, "test rays", &[true, false]);
+    let pipeline = probe_pipeline(gpu, "trace_rays", &src, &[Some(&scene.layout), Some(&io_layout)], &[])?;
     let ray_buf = storage_buffer(device, "test rays", rays, wgpu::BufferUsages::empty());
     let hit_buf = storage_buffer(device, "test hits", &vec![Hit::default(); rays.len()], wgpu::BufferUsages::empty());
     let group = bind_all(device, "test rays", &io_layout, &[&ray_buf, &hit_buf]);
@@ -66,31 +71,8 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
 pub fn bsdf_queries(gpu: &Gpu, material: &layout::Material, queries: &[BsdfQuery]) -> Result<Vec<BsdfResult>> {
     let device = &gpu.device;
     let src = shader::compose(&["types", "math", "sampling", "microfacet", "bsdf", "tests/bsdf_probe"]);
-    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("bsdf probe"),
-        entries: &[0u32, 1, 2].map(|b| wgpu::BindGroupLayoutEntry {
-            binding: b,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: b < 2 },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        }),
-    });
-    let pipeline = gpu.checked("building bsdf_probe", || {
-        let module = shader::create_module(device, "bsdf_probe", &src);
-        let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: None, bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("bsdf_probe"),
-            layout: Some(&pl),
-            module: &module,
-            entry_point: Some("bsdf_probe"),
-            compilation_options: Default::default(),
-            cache: None,
-        })
-    })?;
+    let layout = probe_layout(device, "bsdf probe", &[true, true, false]);
+    let pipeline = probe_pipeline(gpu, "bsdf_probe", &src, &[Some(&layout)], &[])?;
     let mat = storage_buffer(device, "probe material", std::slice::from_ref(material), wgpu::BufferUsages::empty());
     let mut out = Vec::with_capacity(queries.len());
     for chunk in queries.chunks(1 << 22) {
@@ -128,35 +110,8 @@ pub fn light_queries(gpu: &Gpu, scene: &SceneGpu, queries: &[LightQuery]) -> Res
     mods.extend(["math", "sampling", "bvh", "lights", "tests/light_probe"]);
     let src = shader::compose(&mods);
     let constants = shader::declared_overrides(&src, &scene.overrides());
-    let io_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("light probe"),
-        entries: &[0u32, 1].map(|b| wgpu::BindGroupLayoutEntry {
-            binding: b,
-            visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: b == 0 },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        }),
-    });
-    let pipeline = gpu.checked("building light_probe", || {
-        let module = shader::create_module(device, "light_probe", &src);
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: None,
-            bind_group_layouts: &[Some(&scene.layout), Some(&io_layout)],
-            immediate_size: 0,
-        });
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("light_probe"),
-            layout: Some(&layout),
-            module: &module,
-            entry_point: Some("light_probe"),
-            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false },
-            cache: None,
-        })
-    })?;
+    let io_layout = probe_layout(device, "light probe", &[true, false]);
+    let pipeline = probe_pipeline(gpu, "light_probe", &src, &[Some(&scene.layout), Some(&io_layout)], &constants)?;
     let mut out = Vec::with_capacity(queries.len());
     for chunk in queries.chunks(1 << 22) {
         let q = storage_buffer(device, "light queries", chunk, wgpu::BufferUsages::empty());

@@ -67,6 +67,7 @@ pub struct Renderer {
     strategy_images: u32,
     /// Samples per pixel accumulated so far.
     pub samples: u32,
+    globals: Globals,
     profiler: Option<Profiler>,
 }
 
@@ -306,6 +307,7 @@ impl Renderer {
             strategy_film,
             strategy_images,
             samples: 0,
+            globals,
             profiler: None,
         };
         r.write_globals(globals);
@@ -313,6 +315,7 @@ impl Renderer {
     }
 
     fn write_globals(&mut self, g: Globals) {
+        self.globals = g;
         self.queue.write_buffer(&self.scene.globals, 0, bytemuck::bytes_of(&g));
     }
 
@@ -512,6 +515,39 @@ impl Renderer {
         let (w, h, spp) = (self.settings.width, self.settings.height, self.samples);
         let film = |k: usize| Film::from_sums(w, h, spp, &px[k * n..(k + 1) * n]);
         Ok((0..self.strategy_images).map(|k| (strategy_of(k), film(2 * k as usize), film(2 * k as usize + 1))).collect())
+    }
+
+    /// Moves the camera (same pipelines) and restarts accumulation.
+    pub fn set_camera(&mut self, camera: Camera) {
+        let fov_t = (0.5 * camera.yfov).tan();
+        let (w, h) = (self.settings.width, self.settings.height);
+        let mut g = self.globals;
+        g.cam_pos = camera.position.into();
+        g.cam_right = camera.right.into();
+        g.cam_up = camera.up.into();
+        g.cam_forward = camera.forward.into();
+        g.tan_half_x = fov_t * w as f32 / h as f32;
+        g.tan_half_y = fov_t;
+        g.lens_radius = camera.aperture_radius;
+        g.focus_distance = camera.focus_distance;
+        g.pixel_area = 4.0 * fov_t * fov_t * (w as f32 / h as f32) / (w * h) as f32;
+        self.camera = camera;
+        self.write_globals(g);
+        self.clear();
+    }
+
+    /// The film (sums per pixel, FilmPixel) and the strategy images (k-th at k · W·H pixels).
+    pub fn film_buffer(&self) -> &wgpu::Buffer {
+        &self.film
+    }
+
+    pub fn strategy_film_buffer(&self) -> &wgpu::Buffer {
+        &self.strategy_film
+    }
+
+    /// Strategy images kept: (s, t) and weighted/unweighted for image 2k / 2k + 1.
+    pub fn strategy_count(&self) -> u32 {
+        self.strategy_images
     }
 
     /// Restarts accumulation (film and counters cleared).
