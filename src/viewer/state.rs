@@ -205,7 +205,8 @@ mod tests {
         let t = s.target;
         s.apply(Action::Fly(Vec3::Z * 0.2));
         assert!((s.target - t).dot(s.camera.forward) > 0.0, "fly forward moves forward");
-        assert_eq!(s.apply(Action::Orbit(0.0, 10.0)), Effect::None, "no flip over the pole");
+        let mut t = state();
+        assert_eq!(t.apply(Action::Orbit(0.0, std::f32::consts::FRAC_PI_2)), Effect::None, "no flip over the pole");
     }
 
     #[test]
