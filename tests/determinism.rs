@@ -64,3 +64,25 @@ fn cornell_box_converges_and_is_finite() {
     let (e4, e16) = (rel_mse(&f4.mean(), &r), rel_mse(&f16.mean(), &r));
     assert!(e4 > 2.0 * e16, "error did not fall: relMSE 4 spp {e4:.4}, 16 spp {e16:.4}");
 }
+
+/// The viewer's partial passes (render_paths with a small budget) give bitwise the same image as
+/// whole passes, for path tracing and BDPT alike.
+#[test]
+fn partial_passes_equal_whole_passes() {
+    use duality::render::{Integrator, Renderer};
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    for integrator in [Integrator::Pt, Integrator::Bdpt] {
+        let s = RenderSettings { integrator, max_depth: 6, ..settings(3, Some(700)) };
+        let mut whole = Renderer::new(&gpu, &scene, s.clone()).unwrap();
+        whole.render_samples(3);
+        whole.wait().unwrap();
+        let mut parts = Renderer::new(&gpu, &scene, s).unwrap();
+        while parts.samples < 3 {
+            parts.render_paths(1000);
+            parts.wait().unwrap();
+        }
+        let bits = |f: &duality::film::Film| f.sum.iter().flat_map(|v| v.to_array()).map(f32::to_bits).collect::<Vec<_>>();
+        assert!(bits(&whole.film().unwrap()) == bits(&parts.film().unwrap()), "{integrator}: partial passes changed the image");
+    }
+}

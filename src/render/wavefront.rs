@@ -67,6 +67,9 @@ pub struct Renderer {
     strategy_images: u32,
     /// Samples per pixel accumulated so far.
     pub samples: u32,
+    /// First pixel of the pass in progress (0 between passes): see `render_paths`.
+    pub cursor: u32,
+    splats: [wgpu::Buffer; 2],
     globals: Globals,
     profiler: Option<Profiler>,
 }
@@ -304,6 +307,8 @@ impl Renderer {
             stats,
             args,
             counters,
+            splats: [splat_buf.clone(), strategies.clone()],
+            cursor: 0,
             strategy_film,
             strategy_images,
             samples: 0,
@@ -419,9 +424,46 @@ impl Renderer {
         readback::read::<u32>(&self.device, &self.queue, &self.counters, 1).ok().map(|v| v[0])
     }
 
-    /// Renders `count` more samples per pixel and submits them (does not wait).
+    /// Renders about `budget` more paths (slots) and submits them (does not wait): whole passes
+    /// when the budget holds one, else part of the pass in progress, which later calls continue
+    /// (`cursor`); a pass counts in `samples` once complete. The viewer's frame budget uses this.
+    pub fn render_paths(&mut self, budget: u32) {
+        let pixels = self.pixels();
+        if self.cursor == 0 && budget >= pixels {
+            self.render_samples(budget / pixels);
+            return;
+        }
+        let mut left = budget.max(1);
+        let mut pending: Vec<(u32, BatchParams)> = Vec::new();
+        let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("paths") });
+        let mut slot = 0;
+        while left > 0 && slot < PARAM_SLOTS {
+            let size = self.batch_size.min(pixels - self.cursor).min(left);
+            pending.push((slot, BatchParams { batch_start: self.cursor, batch_size: size, sample_index: self.samples, passes: 1 }));
+            let offset = slot * self.params_stride as u32;
+            self.encode_batch(&mut enc, &mut pending, offset, size);
+            slot += 1;
+            self.cursor += size;
+            left -= size;
+            if self.cursor == pixels {
+                if self.settings.integrator != Integrator::Pt {
+                    self.stage(&mut enc, "splat", 0, offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
+                }
+                self.samples += 1;
+                self.cursor = 0;
+                break;
+            }
+        }
+        self.submit(enc, &mut pending);
+    }
+
+    /// Renders `count` more samples per pixel and submits them (does not wait); a pass in
+    /// progress is completed first.
     pub fn render_samples(&mut self, count: u32) {
         let pixels = self.pixels();
+        if self.cursor != 0 {
+            self.render_paths(pixels - self.cursor);
+        }
         let max_passes = (self.batch_size / pixels).max(1);
         let mut pending: Vec<(u32, BatchParams)> = Vec::new();
         let mut next_slot = 0u32;
@@ -556,6 +598,10 @@ impl Renderer {
         enc.clear_buffer(&self.film, 0, None);
         enc.clear_buffer(&self.stats, 0, None);
         enc.clear_buffer(&self.strategy_film, 0, None);
+        for b in &self.splats {
+            enc.clear_buffer(b, 0, None); // a pass in progress is dropped
+        }
+        self.cursor = 0;
         self.queue.submit([enc.finish()]);
         self.samples = 0;
     }

@@ -109,7 +109,8 @@ struct Running {
     /// Full-resolution image's texture in egui, and the preview's.
     texture: egui::TextureId,
     preview_texture: Option<egui::TextureId>,
-    samples_per_frame: u32,
+    /// Paths per frame and per half-buffer, adapted to the frame budget.
+    paths_per_frame: u32,
     render_seconds: f64,
     last_move: Option<Instant>,
     last_plot: Instant,
@@ -186,7 +187,7 @@ impl App {
             preview: None,
             texture,
             preview_texture: None,
-            samples_per_frame: 1,
+            paths_per_frame: 4096,
             render_seconds: 0.0,
             last_move: None,
             last_plot: Instant::now(),
@@ -251,7 +252,7 @@ impl App {
                     }
                     r.preview = None;
                     r.render_seconds = 0.0;
-                    r.samples_per_frame = 1;
+                    r.paths_per_frame = 4096;
                 }
             }
         }
@@ -263,7 +264,7 @@ impl App {
             };
             let t0 = Instant::now();
             for rr in &mut target.renderers {
-                rr.render_samples(r.samples_per_frame);
+                rr.render_paths(r.paths_per_frame);
             }
             for rr in &target.renderers {
                 rr.wait()?;
@@ -272,15 +273,17 @@ impl App {
             if !moving {
                 r.render_seconds += dt;
                 // Next frame's share: aim at the budget, change by at most 2× per frame.
-                let want = (r.samples_per_frame as f64 * FRAME_BUDGET / dt.max(1e-4)).round() as u32;
-                r.samples_per_frame = want.clamp((r.samples_per_frame / 2).max(1), (r.samples_per_frame * 2).min(256));
+                let want = (r.paths_per_frame as f64 * FRAME_BUDGET / dt.max(1e-4)).round() as u32;
+                r.paths_per_frame = want.clamp((r.paths_per_frame / 2).max(256), (r.paths_per_frame * 2).min(1 << 24));
             }
         }
         for h in std::iter::once(&mut r.full).chain(r.preview.as_mut()) {
             let strategy = self.state.strategy.filter(|(k, _)| (*k as u32) < 2 * h.renderers[0].strategy_count());
             h.display.update(&r.gpu, &h.renderers, strategy, self.state.exposure)?;
         }
-        if !moving && r.last_plot.elapsed() >= PLOT_INTERVAL && r.full.renderers[1].samples > 0 {
+        // Plot between passes only (mid-pass, pixels differ in sample count).
+        let between = r.full.renderers.iter().all(|rr| rr.cursor == 0);
+        if !moving && between && r.last_plot.elapsed() >= PLOT_INTERVAL && r.full.renderers[1].samples > 0 {
             r.last_plot = Instant::now();
             let (a, b) = (r.full.renderers[0].film()?.mean(), r.full.renderers[1].film()?.mean());
             let estimate = metrics::two_half_rel_mse(&a, &b);
