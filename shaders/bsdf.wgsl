@@ -19,6 +19,8 @@ const DELTA_ALPHA: f32 = 1e-4;
 override HAS_PBR: bool = true;
 override HAS_DIELECTRIC: bool = true;
 override HAS_THIN: bool = true;
+// Beer–Lambert inside solid dielectrics (applied by the shade stages to the segment just travelled).
+override HAS_ABSORPTION: bool = true;
 
 struct BsdfSample {
     wi: vec3f,

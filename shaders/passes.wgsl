@@ -13,6 +13,17 @@ fn linear_sample(l: u32) -> u32 {
     return batch.sample_index + l / pixel_count();
 }
 
+// The camera ray of slot l's pixel sample (box filter: uniform in the pixel), and its random
+// stream, seeded by (pixel, sample index, seed) alone.
+fn camera_sample(l: u32, rng: ptr<function, u32>) -> CameraRay {
+    let pixel = linear_pixel(l);
+    *rng = rng_init(pixel, linear_sample(l), globals.seed);
+    let px = vec2f(f32(pixel % globals.width), f32(pixel / globals.width));
+    let raster = px + rng_next2(rng);
+    let lens = rng_next2(rng);
+    return camera_ray(raster, lens);
+}
+
 // The splat slot of pixel `pixel` in the layer of linear index l.
 fn splat_slot(l: u32, pixel: u32) -> u32 {
     return (l / pixel_count()) * pixel_count() + pixel;

@@ -10,12 +10,8 @@ fn generate_camera(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let slot = batch.batch_start + i;
-    let pixel = linear_pixel(slot);
-    var rng = rng_init(pixel, linear_sample(slot), globals.seed);
-    let px = vec2f(f32(pixel % globals.width), f32(pixel / globals.width));
-    let raster = px + rng_next2(&rng);
-    let lens = rng_next2(&rng);
-    let ray = camera_ray(raster, lens);
+    var rng = 0u;
+    let ray = camera_sample(slot, &rng);
     let pdf_w = camera_pdf_w(dot(ray.d, globals.cam_forward));
     paths[i] = SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w), 0.0, rng, 0u, 0u);
     queue_in[i] = i;

@@ -1,8 +1,6 @@
 // shade (path tracing): emission with MIS, next-event estimation (a shadow ray to a light
 // chosen ∝ power), BSDF sampling and Russian roulette; continuing paths enter the next queue.
 
-override HAS_ABSORPTION: bool = false;
-
 @compute @workgroup_size(WORKGROUP)
 fn shade(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;

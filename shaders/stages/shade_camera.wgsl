@@ -3,8 +3,6 @@
 // sample) [(44)-(45)], s ≥ 2 (connections to each stored vertex of the paired light subpath)
 // [(40)-(41)]; then samples the next direction in radiance transport [(34)-(36)].
 
-override HAS_ABSORPTION: bool = false;
-
 @compute @workgroup_size(WORKGROUP)
 fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;

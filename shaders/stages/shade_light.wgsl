@@ -1,5 +1,3 @@
-override HAS_ABSORPTION: bool = false;
-
 // shade_light: a light subpath vertex. Completes the MIS quantities for the hit [tech. rep.
 // (31)-(33)], stores the vertex for BDPT, connects it to the camera (t = 1, a splat), and
 // samples the next direction in importance transport [(34)-(36)].
