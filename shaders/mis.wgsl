@@ -35,3 +35,24 @@ fn advance_mis(path: ptr<function, SubpathState>, m: Material, si: Interaction, 
     (*path).dvc = mis(cos_out / bs.pdf) * ((*path).dvc * mis(pdf_rev) + (*path).dvcm);
     (*path).dvcm = mis(1.0 / bs.pdf);
 }
+
+// A subpath arrives at si after a segment of length t: Beer–Lambert if it travelled inside a
+// solid dielectric, and the MIS quantities completed for the hit [tech. rep. (31)-(33)] — no
+// 1/r² for the first segment from a light at infinity (SmallVCM §5.1). False: nothing to do here
+// (a grazing hit).
+fn arrive(path: ptr<function, SubpathState>, si: Interaction, m: Material, t: f32) -> bool {
+    let wo = -(*path).dir;
+    if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
+        (*path).beta *= exp(-m.sigma * t);
+    }
+    let cos_in = abs(dot(si.ng, wo));
+    if !(cos_in > 0.0) {
+        return false;
+    }
+    if (*path).length > 1u || ((*path).flags & SUBPATH_INFINITE) == 0u {
+        (*path).dvcm *= mis(t * t);
+    }
+    (*path).dvcm /= mis(cos_in);
+    (*path).dvc /= mis(cos_in);
+    return true;
+}

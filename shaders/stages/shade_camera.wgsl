@@ -29,16 +29,9 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     let si = make_interaction(hit);
     let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
     let wo = -path.dir;
-    if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
-        path.beta *= exp(-m.sigma * hit.t);
-    }
-    let cos_in = abs(dot(si.ng, wo));
-    if !(cos_in > 0.0) {
+    if !arrive(&path, si, m, hit.t) {
         return;
     }
-    path.dvcm *= mis(hit.t * hit.t);
-    path.dvcm /= mis(cos_in);
-    path.dvc /= mis(cos_in);
 
     // s = 0.
     if HAS_AREA_LIGHTS && si.light != NO_LIGHT && path.length - 1u <= globals.max_depth {
