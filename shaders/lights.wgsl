@@ -54,6 +54,26 @@ fn spot_cone_pdf(light: Light) -> f32 {
     return 1.0 / (2.0 * PI * max(1.0 - light.cos_outer, 1e-7));
 }
 
+// A point uniform in area on an emissive triangle: position, its rounding error bound, the
+// geometric normal and the barycentrics (b1, b2) (for emissive textures).
+struct AreaPoint {
+    p: vec3f,
+    p_err: vec3f,
+    n: vec3f,
+    b: vec2f,
+}
+
+fn sample_area_point(tri: u32, u: vec2f) -> AreaPoint {
+    let p0 = tri_vertex(tri, 0u);
+    let p1 = tri_vertex(tri, 1u);
+    let p2 = tri_vertex(tri, 2u);
+    let b = sample_uniform_triangle(u);
+    let b0 = 1.0 - b.x - b.y;
+    let p = b0 * p0 + b.x * p1 + b.y * p2;
+    let p_err = gamma(6.0) * (abs(b0 * p0) + abs(b.x * p1) + abs(b.y * p2));
+    return AreaPoint(p, p_err, normalize(cross(p1 - p0, p2 - p0)), b);
+}
+
 fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
     let u = u3.yz;
     var s = LightSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, false, 0.0, 0.0, 0.0);
@@ -104,14 +124,11 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
         return s;
     }
     if HAS_AREA_LIGHTS && light.kind == LIGHT_AREA {
-        let p0 = tri_vertex(light.tri, 0u);
-        let p1 = tri_vertex(light.tri, 1u);
-        let p2 = tri_vertex(light.tri, 2u);
-        let b = sample_uniform_triangle(u);
-        let b0 = 1.0 - b.x - b.y;
-        s.p = b0 * p0 + b.x * p1 + b.y * p2;
-        s.p_err = gamma(6.0) * (abs(b0 * p0) + abs(b.x * p1) + abs(b.y * p2));
-        s.n = normalize(cross(p1 - p0, p2 - p0));
+        let ap = sample_area_point(light.tri, u);
+        let b = ap.b;
+        s.p = ap.p;
+        s.p_err = ap.p_err;
+        s.n = ap.n;
         let d = s.p - ref_p;
         let r2 = dot(d, d);
         let cos_l = abs(dot(s.n, d)) / sqrt(r2);
@@ -237,14 +254,11 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         return e;
     }
     if HAS_AREA_LIGHTS && light.kind == LIGHT_AREA {
-        let p0 = tri_vertex(light.tri, 0u);
-        let p1 = tri_vertex(light.tri, 1u);
-        let p2 = tri_vertex(light.tri, 2u);
-        let b = sample_uniform_triangle(u_pos);
-        let b0 = 1.0 - b.x - b.y;
-        e.p = b0 * p0 + b.x * p1 + b.y * p2;
-        e.p_err = gamma(6.0) * (abs(b0 * p0) + abs(b.x * p1) + abs(b.y * p2));
-        var n = normalize(cross(p1 - p0, p2 - p0));
+        let ap = sample_area_point(light.tri, u_pos);
+        let b = ap.b;
+        e.p = ap.p;
+        e.p_err = ap.p_err;
+        var n = ap.n;
         var ud = u_dir;
         var face_pdf = 1.0;
         e.double_sided = light.double_sided != 0u;

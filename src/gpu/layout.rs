@@ -248,6 +248,16 @@ pub struct LightResult {
     pub delta: u32,
 }
 
+/// The viewer's tonemap parameters (shaders/display.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct DisplayParams {
+    pub width: u32,
+    pub height: u32,
+    pub offset: u32,
+    pub scale: f32,
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct FilmPixel {
@@ -310,5 +320,6 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(BsdfResult, "BsdfResult", [wi, pdf, weight, flags, f, pdf_eval]),
         layout_of!(LightQuery, "LightQuery", [p, mode, u, u_sel, dir, pad]),
         layout_of!(LightResult, "LightResult", [dir, pdf, li, delta]),
+        layout_of!(DisplayParams, "DisplayParams", [width, height, offset, scale]),
     ]
 }

@@ -3,17 +3,8 @@
 use crate::gpu::{shader, Gpu};
 use crate::render::Renderer;
 use anyhow::{anyhow, Context, Result};
-use bytemuck::{Pod, Zeroable};
+use crate::gpu::layout::DisplayParams;
 use std::path::Path;
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-pub struct DisplayParams {
-    pub width: u32,
-    pub height: u32,
-    pub offset: u32,
-    pub scale: f32,
-}
 
 pub struct Display {
     pub texture: wgpu::Texture,
