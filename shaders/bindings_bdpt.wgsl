@@ -14,4 +14,7 @@
 @group(1) @binding(11) var<storage, read_write> strategy_accum: array<atomic<u32>>;
 // Per-strategy images, (weighted, unweighted) for each (s, t) kept, as sums over passes.
 @group(1) @binding(12) var<storage, read_write> strategy_film: array<FilmPixel>;
+// Exclusive prefix sum of vertex_count over the batch's slots, and the total at [batch_size]
+// (the light vertex cache's index: `cache_light_vertices`).
+@group(1) @binding(13) var<storage, read_write> vertex_offsets: array<u32>;
 @group(2) @binding(0) var<uniform> batch: BatchParams;

@@ -1,19 +1,37 @@
 // BVH traversal and the watertight ray–triangle test (Woop, Benthin, Wald 2013; pbrt-v4 §6.5.3).
 // The CPU twin is src/bvh/triangle.rs and src/bvh/traverse.rs: same operations, same order.
 
-const STACK_SIZE: u32 = 64u;
+const STACK_SIZE: u32 = 64u; // src/bvh/wide.rs STACK_SIZE
+// The top STACK_REGS entries of the traversal stack live in registers (two vec4u, shifted on
+// push and pop), the rest in workgroup memory: a function-scope array would be zero-initialised
+// on every call (WGSL semantics), which costs more than the traversal of a small scene on
+// lavapipe, while workgroup memory is not (zero_initialize_workgroup_memory = false) and is only
+// touched by deep traversals.
+const STACK_REGS: u32 = 8u;
+var<workgroup> stack_spill: array<u32, WORKGROUP * (STACK_SIZE - STACK_REGS)>;
+const EMPTY_SLOT: u32 = 0xffffffffu;
 
 fn tri_vertex(tri: u32, k: u32) -> vec3f {
     return tri_verts[3u * tri + k].xyz;
 }
 
-fn permute3(v: vec3f, kx: u32, ky: u32, kz: u32) -> vec3f {
-    return vec3f(v[kx], v[ky], v[kz]);
+// (v[kx], v[ky], v[kz]) with kx = (kz + 1) % 3, ky = (kz + 2) % 3: a rotation, done with selects
+// because a per-invocation vector index costs far more on some drivers (lavapipe) than it should.
+fn permute3(v: vec3f, kz: u32) -> vec3f {
+    return select(select(v.zxy, v.yzx, kz == 0u), v, kz == 2u);
 }
 
-// Returns (t, b1, b2) with t > 0, or t < 0 for a miss.
-fn intersect_triangle(o: vec3f, d_in: vec3f, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) -> vec3f {
-    let miss = vec3f(-1.0, 0.0, 0.0);
+// What the watertight test needs of the ray alone, computed once per ray instead of once per
+// triangle (pbrt-v4 recomputes it per triangle; the arithmetic is the same, so are the results).
+struct RayPre {
+    o: vec3f,
+    // sx, sy, sz of the shear (Woop et al. 2013, eq. 5).
+    s: vec3f,
+    // The axis along which the ray's direction is largest.
+    kz: u32,
+}
+
+fn ray_pre(o: vec3f, d_in: vec3f) -> RayPre {
     let ad = abs(d_in);
     var kz = 2u;
     if ad.x > ad.y {
@@ -21,18 +39,24 @@ fn intersect_triangle(o: vec3f, d_in: vec3f, t_max: f32, p0: vec3f, p1: vec3f, p
     } else if ad.y > ad.z {
         kz = 1u;
     }
-    let kx = (kz + 1u) % 3u;
-    let ky = (kx + 1u) % 3u;
-    let d = permute3(d_in, kx, ky, kz);
-    var p0t = permute3(p0 - o, kx, ky, kz);
-    var p1t = permute3(p1 - o, kx, ky, kz);
-    var p2t = permute3(p2 - o, kx, ky, kz);
-    if d.z == 0.0 {
-        return miss;
+    let d = permute3(d_in, kz);
+    // d.z = 0 only for a zero direction: s = 0 then, and every edge function is 0 → det = 0, miss.
+    var s = vec3f(0.0);
+    if d.z != 0.0 {
+        s = vec3f(-d.x / d.z, -d.y / d.z, 1.0 / d.z);
     }
-    let sx = -d.x / d.z;
-    let sy = -d.y / d.z;
-    let sz = 1.0 / d.z;
+    return RayPre(o, s, kz);
+}
+
+// Returns (t, b1, b2) with t > 0, or t < 0 for a miss.
+fn intersect_triangle(r: RayPre, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) -> vec3f {
+    let miss = vec3f(-1.0, 0.0, 0.0);
+    var p0t = permute3(p0 - r.o, r.kz);
+    var p1t = permute3(p1 - r.o, r.kz);
+    var p2t = permute3(p2 - r.o, r.kz);
+    let sx = r.s.x;
+    let sy = r.s.y;
+    let sz = r.s.z;
     p0t.x += sx * p0t.z;
     p0t.y += sy * p0t.z;
     p1t.x += sx * p1t.z;
@@ -78,18 +102,6 @@ fn intersect_triangle(o: vec3f, d_in: vec3f, t_max: f32, p0: vec3f, p1: vec3f, p
     return vec3f(t, e1 * inv_det, e2 * inv_det);
 }
 
-// Slab test; t_far widened by 1 + 2γ(3) (pbrt-v4) so rounding never culls a box that is hit.
-// Returns the entry distance, or -1 for a miss.
-fn intersect_box(n: BvhNode, o: vec3f, inv_d: vec3f, t_max: f32) -> f32 {
-    let t0 = (n.lo - o) * inv_d;
-    let t1 = (n.hi - o) * inv_d;
-    let tnear = min(t0, t1);
-    let tfar = max(t0, t1) * (1.0 + 2.0 * gamma(3.0));
-    let enter = max(max(tnear.x, tnear.y), max(tnear.z, 0.0));
-    let exit = min(min(tfar.x, tfar.y), min(tfar.z, t_max));
-    return select(-1.0, enter, enter <= exit);
-}
-
 // 1/d with ±F32_MAX for zero components: 0·∞ would give NaN in the slab test (a ray in a slab's
 // plane), and NaN in min/max is undefined on GPUs.
 fn safe_inverse(d: vec3f) -> vec3f {
@@ -97,59 +109,101 @@ fn safe_inverse(d: vec3f) -> vec3f {
     return select(1.0 / d, big, d == vec3f(0.0));
 }
 
+// Traversal statistics (node visits, triangle tests): `bench` builds a counting variant.
+override COUNT_TRAVERSAL: bool = false;
+
 // Closest hit along o + t·d, t in (0, t_max); any_hit returns at the first one found.
-fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool) -> Hit {
+// 4-wide nodes (src/bvh/wide.rs): one fetch tests four child boxes (slab test with t_far widened
+// by 1 + 2γ(3) as in pbrt-v4, so rounding never culls a box that is hit); leaf children are
+// intersected at once, interior ones pushed far to near. The stack bound is checked on the host
+// (`WideBvh::stack_need` ≤ STACK_SIZE).
+fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
     var best = Hit(t_max_in, MISS, 0.0, 0.0);
     if arrayLength(&nodes) == 0u || globals.tri_count == 0u {
         return best;
     }
+    let r = ray_pre(o, d);
     let inv_d = safe_inverse(d);
-    var stack: array<u32, STACK_SIZE>;
-    var sp = 0u;
-    var node = 0u;
-    if intersect_box(nodes[0], o, inv_d, best.t) < 0.0 {
-        return best;
-    }
+    let widen = 1.0 + 2.0 * gamma(3.0);
+    // Stack: top0.x is the top; sp entries in all, those past STACK_REGS spilled below.
+    var top0 = vec4u(0u);
+    var top1 = vec4u(0u);
+    let spill = lane * (STACK_SIZE - STACK_REGS);
+    var sp = 1u;
+    var visits = 0u;
+    var tests = 0u;
     loop {
-        let n = nodes[node];
-        if n.count > 0u {
-            for (var i = n.left_or_first; i < n.left_or_first + n.count; i++) {
-                let h = intersect_triangle(o, d, best.t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
-                if h.x > 0.0 {
-                    best = Hit(h.x, i, h.y, h.z);
-                    if any_hit {
-                        return best;
-                    }
-                }
-            }
-        } else {
-            let a = node + 1u;
-            let b = n.left_or_first;
-            let ta = intersect_box(nodes[a], o, inv_d, best.t);
-            let tb = intersect_box(nodes[b], o, inv_d, best.t);
-            if ta >= 0.0 && tb >= 0.0 {
-                if ta <= tb {
-                    stack[sp] = b;
-                    node = a;
-                } else {
-                    stack[sp] = a;
-                    node = b;
-                }
-                sp += 1u;
-                continue;
-            } else if ta >= 0.0 {
-                node = a;
-                continue;
-            } else if tb >= 0.0 {
-                node = b;
-                continue;
-            }
-        }
         if sp == 0u {
             break;
         }
+        let n = nodes[top0.x];
+        var refill = 0u;
+        if sp > STACK_REGS {
+            refill = stack_spill[spill + sp - STACK_REGS - 1u];
+        }
+        top0 = vec4u(top0.yzw, top1.x);
+        top1 = vec4u(top1.yzw, refill);
         sp -= 1u;
-        node = stack[sp];
+        if COUNT_TRAVERSAL {
+            visits += 1u;
+        }
+        let tx0 = (n.lo_x - o.x) * inv_d.x;
+        let tx1 = (n.hi_x - o.x) * inv_d.x;
+        let ty0 = (n.lo_y - o.y) * inv_d.y;
+        let ty1 = (n.hi_y - o.y) * inv_d.y;
+        let tz0 = (n.lo_z - o.z) * inv_d.z;
+        let tz1 = (n.hi_z - o.z) * inv_d.z;
+        let enter = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4f(0.0)));
+        let exit = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1)) * widen;
+        let hit = enter <= min(exit, vec4f(best.t)) & (n.count != vec4u(EMPTY_SLOT));
+        // Leaves first: a closer hit shrinks best.t before any subtree is pushed.
+        let leaf = hit & (n.count != vec4u(0u));
+        if any(leaf) {
+            for (var k = 0u; k < 4u; k++) {
+                if !leaf[k] {
+                    continue;
+                }
+                let first = n.child[k];
+                for (var i = first; i < first + n.count[k]; i++) {
+                    if COUNT_TRAVERSAL {
+                        tests += 1u;
+                    }
+                    let h = intersect_triangle(r, best.t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
+                    if h.x > 0.0 {
+                        best = Hit(h.x, i, h.y, h.z);
+                        if any_hit {
+                            count_traversal(visits, tests);
+                            return best;
+                        }
+                    }
+                }
+            }
+        }
+        // Interior children still in reach, pushed farthest first so the nearest is popped next.
+        let inner = hit & (n.count == vec4u(0u)) & (enter <= vec4f(best.t));
+        if any(inner) {
+            var dist = select(vec4f(-1.0), enter, inner);
+            for (var j = 0u; j < 4u; j++) {
+                // The farthest remaining child (entry distance −1 marks none left).
+                var far = 0u;
+                for (var k = 1u; k < 4u; k++) {
+                    if dist[k] > dist[far] {
+                        far = k;
+                    }
+                }
+                if dist[far] < 0.0 {
+                    break;
+                }
+                if sp >= STACK_REGS {
+                    stack_spill[spill + sp - STACK_REGS] = top1.w;
+                }
+                top1 = vec4u(top0.w, top1.xyz);
+                top0 = vec4u(n.child[far], top0.xyz);
+                sp += 1u;
+                dist[far] = -1.0;
+            }
+        }
     }
+    count_traversal(visits, tests);
     return best;
 }

@@ -94,3 +94,17 @@ fn power_heuristic(pf: f32, pg: f32) -> f32 {
     }
     return f / (f + g);
 }
+
+// ⌊a · b / 2³²⌋ exactly (16-bit limbs): a uniform 32-bit a gives an index in [0, b) with every
+// value's probability within 2⁻³² · b of 1 / b (no 24-bit float granularity).
+fn mul_hi(a: u32, b: u32) -> u32 {
+    let a_lo = a & 0xffffu;
+    let a_hi = a >> 16u;
+    let b_lo = b & 0xffffu;
+    let b_hi = b >> 16u;
+    let lo_lo = a_lo * b_lo;
+    let mid1 = a_hi * b_lo;
+    let mid2 = a_lo * b_hi;
+    let carry = ((lo_lo >> 16u) + (mid1 & 0xffffu) + (mid2 & 0xffffu)) >> 16u;
+    return a_hi * b_hi + (mid1 >> 16u) + (mid2 >> 16u) + carry;
+}

@@ -4,6 +4,8 @@
 
 override MIS_POWER: bool = false;
 override BDPT: bool = true;
+// BDPT's s ≥ 2 connections through the light vertex cache (`--connections cache`).
+override LIGHT_VERTEX_CACHE: bool = false;
 
 fn mis(x: f32) -> f32 {
     if MIS_POWER {

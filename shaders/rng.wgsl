@@ -20,6 +20,14 @@ fn rng_next(state: ptr<function, u32>) -> f32 {
     return f32(x >> 8u) * 5.9604645e-8;
 }
 
+// 32 random bits.
+fn rng_next_u32(state: ptr<function, u32>) -> u32 {
+    *state = *state * 747796405u + 2891336453u;
+    let s = *state;
+    let word = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
 fn rng_next2(state: ptr<function, u32>) -> vec2f {
     let a = rng_next(state);
     let b = rng_next(state);

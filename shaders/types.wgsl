@@ -1,11 +1,17 @@
 // Structs shared with Rust (src/gpu/layout.rs, src/bvh/mod.rs); tests/layout.rs checks that
 // naga's layout of each matches the #[repr(C)] twin.
 
-struct BvhNode {
-    lo: vec3f,
-    left_or_first: u32,
-    hi: vec3f,
-    count: u32,
+// Four child boxes, SoA by axis (src/bvh/wide.rs): child k is interior node child[k] when
+// count[k] = 0, a leaf of triangles child[k] ..+ count[k], or nothing when count[k] = EMPTY_SLOT.
+struct Bvh4Node {
+    lo_x: vec4f,
+    hi_x: vec4f,
+    lo_y: vec4f,
+    hi_y: vec4f,
+    lo_z: vec4f,
+    hi_z: vec4f,
+    child: vec4u,
+    count: vec4u,
 }
 
 struct Material {
@@ -223,7 +229,11 @@ const S_RAYS: u32 = 0u;
 const S_SHADOW: u32 = 2u;
 const S_NONFINITE: u32 = 4u;
 const S_OVERFLOW: u32 = 6u;
-const S_COUNT: u32 = 8u;
+// Traversal statistics (only with COUNT_TRAVERSAL): rays traced, node visits, triangle tests.
+const S_TRAVERSALS: u32 = 8u;
+const S_NODE_VISITS: u32 = 9u;
+const S_TRI_TESTS: u32 = 10u;
+const S_COUNT: u32 = 12u;
 
 const MISS: u32 = 0xffffffffu;
 const NO_LIGHT: u32 = 0xffffffffu;

@@ -125,3 +125,86 @@ fn gpu_traversal_matches_cpu_reference() {
         assert_eq!(g.tri != MISS, expect, "any-hit ray {i}: t_max {}, CPU closest {:?}", q.t_max, cpu[i]);
     }
 }
+
+/// The 4-wide GPU tree holds every triangle exactly once, each child box contains its subtree's
+/// triangles, and the host's stack bound is what a traversal that visits everything really needs.
+#[test]
+fn wide_bvh_is_a_faithful_collapse() {
+    use duality::bvh::wide::{Bvh4Node, EMPTY_SLOT, STACK_SIZE};
+    let mut rng = Pcg64::seed_from_u64(5);
+    for n in [1, 2, 5, 9, 300, 20000] {
+        let tris = random_mesh(&mut rng, n);
+        let bvh = bvh::build(&tris);
+        let wide = bvh.wide();
+        assert!(wide.nodes.len() <= bvh.nodes.len(), "more wide nodes than binary ones");
+        let mut seen = vec![0u32; n];
+        // Depth-first walk with an explicit stack, pushing every interior child (the worst case).
+        let mut stack = vec![0usize];
+        let mut max_stack = 1usize;
+        while let Some(i) = stack.pop() {
+            let node: &Bvh4Node = &wide.nodes[i];
+            for k in 0..4 {
+                if node.count[k] == EMPTY_SLOT {
+                    continue;
+                }
+                let (lo, hi) = (Vec3::new(node.lo_x[k], node.lo_y[k], node.lo_z[k]), Vec3::new(node.hi_x[k], node.hi_y[k], node.hi_z[k]));
+                let inside = |p: Vec3| p.cmpge(lo).all() && p.cmple(hi).all();
+                if node.count[k] > 0 {
+                    for t in node.child[k]..node.child[k] + node.count[k] {
+                        seen[t as usize] += 1;
+                        assert!(bvh.triangles[t as usize].iter().all(|&p| inside(p)), "triangle {t} outside its leaf box");
+                    }
+                } else {
+                    let c = &wide.nodes[node.child[k] as usize];
+                    for j in 0..4 {
+                        if c.count[j] != EMPTY_SLOT {
+                            assert!(inside(Vec3::new(c.lo_x[j], c.lo_y[j], c.lo_z[j])) && inside(Vec3::new(c.hi_x[j], c.hi_y[j], c.hi_z[j])), "child box outside its parent's");
+                        }
+                    }
+                    stack.push(node.child[k] as usize);
+                }
+            }
+            max_stack = max_stack.max(stack.len());
+        }
+        assert!(seen.iter().all(|&c| c == 1), "a triangle is missing or repeated in the wide BVH ({n} triangles)");
+        assert!(max_stack as u32 <= wide.stack_need.max(1), "{n} triangles: walk needed {max_stack} entries, bound says {}", wide.stack_need);
+        assert!(wide.stack_need <= STACK_SIZE);
+        assert!(wide.depth as usize <= bvh.depth(), "wide tree deeper than the binary one");
+    }
+}
+
+/// Long triangles spanning the whole volume overlap every box, so traversals push deep: the
+/// stack's workgroup-memory spill (past its register part) must return the same hits.
+#[test]
+fn gpu_traversal_with_deep_stacks_matches_cpu() {
+    let gpu = common::gpu();
+    let mut rng = Pcg64::seed_from_u64(9);
+    let tris: Vec<[Vec3; 3]> = (0..4000)
+        .map(|_| {
+            let a = v(&mut rng, 10.0);
+            let b = -a + v(&mut rng, 0.5);
+            [a, b, a.lerp(b, 0.5) + v(&mut rng, 0.3)]
+        })
+        .collect();
+    let scene_tris: Vec<Triangle> = tris.iter().map(|p| Triangle { p: *p, n: None, uv: None, material: 0 }).collect();
+    let scene = mesh::scene("overlap", scene_tris, vec![Material::lambertian("grey", Vec3::splat(0.5))], vec![], None);
+    let sg = SceneGpu::new(&gpu, &scene).unwrap();
+    assert!(sg.wide_stack > 8, "the test should need more stack than the register part (needs {})", sg.wide_stack);
+    let rays = random_rays(&mut rng, 4000);
+    let queries: Vec<TestRay> = rays.iter().map(|r| TestRay { o: r.o.into(), t_max: r.t_max, d: r.d.into(), any_hit: 0 }).collect();
+    let hits = trace_rays(&gpu, &sg, &queries).unwrap();
+    let mut mismatches = 0;
+    for (i, (g, r)) in hits.iter().zip(&rays).enumerate() {
+        let c = sg.bvh.closest_hit(r);
+        let tol = |t: f32| 1e-5 * (t + r.o.abs().max_element());
+        match c {
+            Some(c) if g.tri != MISS && (g.t - c.t).abs() < tol(c.t) => {}
+            None if g.tri == MISS => {}
+            _ => {
+                mismatches += 1;
+                eprintln!("ray {i}: GPU {g:?} CPU {c:?}");
+            }
+        }
+    }
+    assert!(mismatches <= rays.len() / 1000, "{mismatches} rays disagree");
+}

@@ -43,6 +43,13 @@ fn light_traced_and_bidirectional_splats_are_deterministic() {
         assert!(bits(&a) == bits(&b), "{integrator}: two renders with the same seed differ");
         assert!(bits(&a) == bits(&c), "{integrator}: batch size changed the image");
     }
+    // Through the light vertex cache: the cache is the batch's (so its size is part of the
+    // settings), and its numbering depends on slots only, never on timing.
+    let s = RenderSettings { integrator: duality::render::Integrator::Bdpt, connections: duality::render::Connections::Cache, max_depth: 6, ..settings(8, Some(500)) };
+    let (a, sa) = common::render(&gpu, &scene, s.clone(), 4);
+    let (b, _) = common::render(&gpu, &scene, s, 4);
+    common::assert_finite(&a, &sa);
+    assert!(bits(&a) == bits(&b), "bdpt (cache): two renders with the same seed differ");
 }
 
 #[test]

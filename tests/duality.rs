@@ -193,3 +193,35 @@ fn thin_lens_pt_lt_bdpt_agree() {
     assert!(scene.features().thin_lens);
     compare(&scene, "thin lens", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
 }
+
+/// BDPT through the light vertex cache (`--connections cache`) estimates the same measurement:
+/// against PT and LT on the Cornell box, and against PT and paired BDPT where light subpaths
+/// start with delta vertices (glass and mirror spheres), over several batches (`batch_size`), so
+/// a vertex left over from an earlier batch would show up as extra light.
+#[test]
+fn light_vertex_cache_agrees() {
+    use duality::render::Connections;
+    let gpu = common::gpu();
+    let run = |scene: &duality::scene::Scene, int: Integrator, connections: Connections, spp: u32, seed: u32| {
+        let s = RenderSettings { connections, batch_size: Some(24 * 24 * 16), ..settings(int, seed) };
+        let (f, st) = common::render(&gpu, scene, s, spp);
+        common::assert_finite(&f, &st);
+        assert_eq!(st.overflows, 0);
+        f
+    };
+    let cornell = common::cornell_box();
+    let pt = run(&cornell, Integrator::Pt, Connections::Paired, 512, 61);
+    let lt = run(&cornell, Integrator::Lt, Connections::Paired, 512, 62);
+    let cache = run(&cornell, Integrator::Bdpt, Connections::Cache, 256, 63);
+    let tests = 2.0 * 3.0 * 37.0;
+    common::assert_same_measurement(&pt, &cache, 4, tests, "cornell: PT vs BDPT (cache)");
+    common::assert_same_measurement(&lt, &cache, 4, tests, "cornell: LT vs BDPT (cache)");
+    let spheres = common::load("scenes/cornell-spheres/cornell-spheres.gltf");
+    let pt = run(&spheres, Integrator::Pt, Connections::Paired, 4096, 64);
+    let paired = run(&spheres, Integrator::Bdpt, Connections::Paired, 512, 65);
+    let cache = run(&spheres, Integrator::Bdpt, Connections::Cache, 512, 66);
+    let tests = 3.0 * 3.0 * 10.0;
+    common::assert_same_measurement(&pt, &paired, 8, tests, "glass and mirror: PT vs BDPT (paired)");
+    common::assert_same_measurement(&pt, &cache, 8, tests, "glass and mirror: PT vs BDPT (cache)");
+    common::assert_same_measurement(&paired, &cache, 8, tests, "glass and mirror: paired vs cache");
+}

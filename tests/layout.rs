@@ -5,7 +5,7 @@ use duality::gpu::{layout::shared_layouts, shader};
 #[test]
 fn rust_structs_match_naga_layout() {
     let src = shader::compose(&[
-        "types", "bindings_scene", "normals_none", "environment_none", "textures", "math", "bvh", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe", "lights", "tests/light_probe", "display",
+        "types", "bindings_scene", "normals_none", "environment_none", "textures", "math", "bvh", "traversal_count_none", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe", "lights", "tests/light_probe", "display",
     ]);
     let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
     let mut layouter = naga::proc::Layouter::default();
@@ -31,13 +31,13 @@ fn rust_structs_match_naga_layout() {
 #[test]
 fn every_stage_validates() {
     let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate"];
-    let bidir = ["generate_light", "intersect", "shade_light", "advance", "connect", "generate_camera", "shade_camera", "splat"];
+    let bidir = ["generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "generate_camera", "shade_camera", "splat"];
     for (normals, environment, textures) in [("normals", "environment", "textures"), ("normals_none", "environment_none", "textures_none")] {
         for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
             for stage in stages {
                 let path = format!("stages/{stage}");
                 let mut mods = vec![
-                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, "passes", "rng", "math", "sampling", "bvh", "camera",
+                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, "passes", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
                     "interaction", "lights", "microfacet", "bsdf",
                 ];
                 if bindings == "bindings_bdpt" {

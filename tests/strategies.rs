@@ -6,9 +6,9 @@
 mod common;
 
 use common::Estimate;
-use duality::render::{Integrator, MisHeuristic, RenderSettings, Renderer};
+use duality::render::{Connections, Integrator, MisHeuristic, RenderSettings, Renderer};
 
-fn strategy_render(mis: MisHeuristic, seed: u32) -> (duality::film::Film, Vec<((u32, u32), duality::film::Film, duality::film::Film)>) {
+fn strategy_render(mis: MisHeuristic, connections: Connections, seed: u32) -> (duality::film::Film, Vec<((u32, u32), duality::film::Film, duality::film::Film)>) {
     let gpu = common::gpu();
     let scene = common::cornell_box();
     let settings = RenderSettings {
@@ -18,6 +18,7 @@ fn strategy_render(mis: MisHeuristic, seed: u32) -> (duality::film::Film, Vec<((
         max_depth: 3,
         strategy_depth: Some(3),
         mis,
+        connections,
         seed,
         ..Default::default()
     };
@@ -31,8 +32,8 @@ fn strategy_render(mis: MisHeuristic, seed: u32) -> (duality::film::Film, Vec<((
     (film, r.strategy_images().unwrap())
 }
 
-fn check(mis: MisHeuristic) {
-    let (film, strategies) = strategy_render(mis, 8);
+fn check(mis: MisHeuristic, connections: Connections) {
+    let (film, strategies) = strategy_render(mis, connections, 8);
     assert_eq!(strategies.len(), 2 + 3 + 4 + 5);
     // Σ weighted = combined (max depth 3 = strategy depth: every contribution is in some image).
     let combined = film.mean();
@@ -54,17 +55,24 @@ fn check(mis: MisHeuristic) {
             // hits make its per-block sample variance unreliable at this sample count, so it is
             // held to the whole-image test (262k samples) only.
             let block = if *s == 0 { 16 } else { 4 };
-            common::assert_same_estimate(&Estimate::of(unweighted), &total, block, tests, &format!("{mis}: depth {d}, unweighted ({s}, {t}) vs Σ weighted"));
+            common::assert_same_estimate(&Estimate::of(unweighted), &total, block, tests, &format!("{mis}, {connections}: depth {d}, unweighted ({s}, {t}) vs Σ weighted"));
         }
     }
 }
 
 #[test]
 fn balance_weights_partition_every_depth() {
-    check(MisHeuristic::Balance);
+    check(MisHeuristic::Balance, Connections::Paired);
 }
 
 #[test]
 fn power_weights_partition_every_depth() {
-    check(MisHeuristic::Power);
+    check(MisHeuristic::Power, Connections::Paired);
+}
+
+/// Through the light vertex cache the weights are BDPT's own (one connection per light subpath in
+/// expectation), so they must partition every depth just the same.
+#[test]
+fn light_vertex_cache_weights_partition_every_depth() {
+    check(MisHeuristic::Balance, Connections::Cache);
 }

@@ -1,12 +1,12 @@
 // connect: any-hit test of each connection ray; unoccluded contributions are splatted.
 @compute @workgroup_size(WORKGROUP)
-fn connect(@builtin(global_invocation_id) gid: vec3u) {
+fn connect(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lane: u32) {
     let i = gid.x;
     if i >= atomicLoad(&counters[Q_SHADOW]) {
         return;
     }
     let r = shadow_rays[i];
-    if trace(r.origin, r.dir, r.t_max, true).tri == MISS {
+    if trace(r.origin, r.dir, r.t_max, true, lane).tri == MISS {
         splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
     }
 }

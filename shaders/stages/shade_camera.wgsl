@@ -1,7 +1,7 @@
 // shade_camera: a BDPT camera subpath vertex. Completes its MIS quantities, then every strategy
 // that ends here: s = 0 (the subpath found an emitter) [tech. rep. (42)-(43)], s = 1 (a light
 // sample) [(44)-(45)], s ≥ 2 (connections to each stored vertex of the paired light subpath)
-// [(40)-(41)]; then samples the next direction in radiance transport [(34)-(36)].
+// [(40)-(41)], paired or through the light vertex cache; then samples the next direction in radiance transport [(34)-(36)].
 
 @compute @workgroup_size(WORKGROUP)
 fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
@@ -82,41 +82,79 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         }
     }
 
-    // s ≥ 2: the light subpath traced for this slot.
-    let n_lv = select(vertex_count[p], 0u, delta); // a delta vertex cannot be connected
-    for (var j = 0u; j < n_lv; j++) {
-        let lv = light_vertices[p * globals.max_light_vertices + j];
-        if lv.length + path.length > globals.max_depth {
-            break;
+    // s ≥ 2: connections to stored light vertices (a delta vertex cannot be connected).
+    if !delta {
+        if LIGHT_VERTEX_CACHE {
+            // Davidovič et al. 2014: N_c vertices drawn uniformly from all light vertices of the
+            // batch, N_c = |C| / N_L on average (rounded at random), so each light subpath is
+            // connected once in expectation, as with paired connections: the estimator and the
+            // MIS weights stay BDPT's own (the connection density N_c · N_L / |C| is 1).
+            let total = vertex_offsets[batch.batch_size];
+            if total > 0u {
+                let lambda = f32(total) / f32(batch.batch_size);
+                let n_c = u32(lambda) + select(0u, 1u, rng_next(&rng) < fract(lambda));
+                for (var c = 0u; c < n_c; c++) {
+                    let k = mul_hi(rng_next_u32(&rng), total);
+                    // The slot whose vertices hold index k: offsets[lo] ≤ k < offsets[lo + 1].
+                    var lo = 0u;
+                    var hi = batch.batch_size;
+                    while hi - lo > 1u {
+                        let mid = (lo + hi) / 2u;
+                        if vertex_offsets[mid] <= k {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    let lv = light_vertices[lo * globals.max_light_vertices + k - vertex_offsets[lo]];
+                    if lv.length + path.length <= globals.max_depth {
+                        connect_vertices(path, si, m, wo, lv, t);
+                    }
+                }
+            }
+        } else {
+            // The light subpath traced for this slot.
+            let n_lv = vertex_count[p];
+            for (var j = 0u; j < n_lv; j++) {
+                let lv = light_vertices[p * globals.max_light_vertices + j];
+                if lv.length + path.length > globals.max_depth {
+                    break;
+                }
+                connect_vertices(path, si, m, wo, lv, t);
+            }
         }
-        let d = lv.p - si.p;
-        let r2 = dot(d, d);
-        if !(r2 > 0.0) {
-            continue;
-        }
-        let dir = d / sqrt(r2);
-        let f_c = bsdf_eval(m, wo, dir, si.ng, si.ns, false);
-        if !any(f_c > vec3f(0.0)) {
-            continue;
-        }
-        let ml = material_at(materials[lv.material], lv.tri, lv.b1, lv.b2);
-        let f_l = bsdf_eval(ml, lv.wo, -dir, lv.ng, lv.ns, true);
-        if !any(f_l > vec3f(0.0)) {
-            continue;
-        }
-        let c_dir_a = bsdf_pdf(m, wo, dir, si.ng, si.ns) * abs(dot(lv.ng, dir)) / r2;
-        let l_dir_a = bsdf_pdf(ml, lv.wo, -dir, lv.ng, lv.ns) * abs(dot(si.ng, dir)) / r2;
-        let c_rev = bsdf_pdf(m, dir, wo, si.ng, si.ns);
-        let l_rev = bsdf_pdf(ml, -dir, lv.wo, lv.ng, lv.ns);
-        let w_light = mis(c_dir_a) * (lv.dvcm + lv.dvc * mis(l_rev));
-        let w_camera = mis(l_dir_a) * (path.dvcm + path.dvc * mis(c_rev));
-        let w = mis_weight(w_light, w_camera);
-        let c = path.beta * lv.beta * f_c * f_l * (w / r2);
-        let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
-        push_connection(ConnectionRay(seg[0], 1.0 - 1e-4, seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w, 0u, 0u, 0u));
     }
 
     // Extend.
     path.rng = rng;
     extend_subpath(p, path, m, si, wo, false);
+}
+
+// s ≥ 2 [tech. rep. (40)-(41)]: camera vertex si (t vertices) to light vertex lv.
+fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f, lv: LightVertex, t: u32) {
+    let d = lv.p - si.p;
+    let r2 = dot(d, d);
+    if !(r2 > 0.0) {
+        return;
+    }
+    let dir = d / sqrt(r2);
+    let f_c = bsdf_eval(m, wo, dir, si.ng, si.ns, false);
+    if !any(f_c > vec3f(0.0)) {
+        return;
+    }
+    let ml = material_at(materials[lv.material], lv.tri, lv.b1, lv.b2);
+    let f_l = bsdf_eval(ml, lv.wo, -dir, lv.ng, lv.ns, true);
+    if !any(f_l > vec3f(0.0)) {
+        return;
+    }
+    let c_dir_a = bsdf_pdf(m, wo, dir, si.ng, si.ns) * abs(dot(lv.ng, dir)) / r2;
+    let l_dir_a = bsdf_pdf(ml, lv.wo, -dir, lv.ng, lv.ns) * abs(dot(si.ng, dir)) / r2;
+    let c_rev = bsdf_pdf(m, dir, wo, si.ng, si.ns);
+    let l_rev = bsdf_pdf(ml, -dir, lv.wo, lv.ng, lv.ns);
+    let w_light = mis(c_dir_a) * (lv.dvcm + lv.dvc * mis(l_rev));
+    let w_camera = mis(l_dir_a) * (path.dvcm + path.dvc * mis(c_rev));
+    let w = mis_weight(w_light, w_camera);
+    let c = path.beta * lv.beta * f_c * f_l * (w / r2);
+    let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
+    push_connection(ConnectionRay(seg[0], 1.0 - 1e-4, seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w, 0u, 0u, 0u));
 }

@@ -21,10 +21,13 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
     }
     let k = path.length;
     let delta = is_delta_bsdf(m);
-    if BDPT && !delta && k + 1u <= globals.max_depth && k <= globals.max_light_vertices {
-        light_vertices[p * globals.max_light_vertices + k - 1u] =
+    // Stored compactly: a delta vertex (never connected) takes no slot, so slots 0 .. count − 1
+    // are exactly this subpath's connectable vertices, in order of length.
+    let stored = vertex_count[p];
+    if BDPT && !delta && k + 1u <= globals.max_depth && stored < globals.max_light_vertices {
+        light_vertices[p * globals.max_light_vertices + stored] =
             LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, 0u);
-        vertex_count[p] = k;
+        vertex_count[p] = stored + 1u;
     }
     var rng = path.rng;
     if !delta && k <= globals.max_depth {

@@ -4,6 +4,7 @@
 mod build;
 mod traverse;
 pub mod triangle;
+pub mod wide;
 
 pub use build::build;
 pub use traverse::{brute_force_closest, Hit, Ray};

@@ -4,7 +4,7 @@ mod accuracy;
 
 use crate::film::{write_image, ImageFormat};
 use crate::gpu::Gpu;
-use crate::render::{Integrator, MisHeuristic, RenderSettings, Renderer, StageTimes};
+use crate::render::{Connections, Integrator, MisHeuristic, RenderSettings, Renderer, StageTimes};
 use crate::scene::{load_gltf, Scene};
 use anyhow::{bail, Result};
 use clap::{Args, Parser, Subcommand};
@@ -17,6 +17,10 @@ use std::time::{Duration, Instant};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Build shaders with naga's runtime checks (index clamping, loop counters): slower, for
+    /// debugging; the same as DUALITY_SHADER_CHECKS=1.
+    #[arg(long, global = true)]
+    shader_checks: bool,
 }
 
 #[derive(Subcommand)]
@@ -65,6 +69,10 @@ pub struct SettingsArgs {
     /// MIS heuristic of BDPT: balance, or power (β = 2).
     #[arg(long, value_enum, default_value_t = MisHeuristic::Balance)]
     pub mis: MisHeuristic,
+    /// BDPT connections: `paired` (each camera vertex to every vertex of its own light subpath)
+    /// or `cache` (to N_c vertices drawn from all light subpaths of the batch).
+    #[arg(long, value_enum, default_value_t = Connections::Paired)]
+    pub connections: Connections,
 }
 
 impl SettingsArgs {
@@ -88,8 +96,10 @@ impl SettingsArgs {
             camera: self.camera.clone(),
             batch_size: self.batch,
             mis: self.mis,
+            connections: self.connections,
             general_pipelines: false,
             strategy_depth: None,
+            count_traversal: false,
         })
     }
 }
@@ -134,6 +144,9 @@ struct BenchArgs {
 
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
+    if cli.shader_checks {
+        crate::gpu::context::force_shader_checks();
+    }
     match cli.command {
         Command::Render(a) => render(a),
         Command::Info { scene } => info(&scene),
@@ -318,6 +331,18 @@ fn info(path: &Path) -> Result<()> {
         bvh.sah_cost(),
         bvh.build_seconds * 1e3
     );
+    let t = Instant::now();
+    let wide = bvh.wide();
+    println!(
+        "gpu bvh     4-wide: {} nodes ({} KiB), depth {}, traversal stack {} of {}, collapsed in {:.1} ms; {:.2} M triangles/s overall",
+        wide.nodes.len(),
+        wide.nodes.len() * std::mem::size_of::<crate::bvh::wide::Bvh4Node>() / 1024,
+        wide.depth,
+        wide.stack_need,
+        crate::bvh::wide::STACK_SIZE,
+        t.elapsed().as_secs_f64() * 1e3,
+        tris.len() as f64 / (bvh.build_seconds + t.elapsed().as_secs_f64()) / 1e6
+    );
     match Gpu::new() {
         Ok(g) => println!("adapter     {}", g.describe()),
         Err(e) => println!("adapter     none: {e:#}"),
@@ -357,6 +382,22 @@ fn bench(a: BenchArgs) -> Result<()> {
         println!("wall time      {wall:.3} s");
         println!("paths/s        {} (one camera and/or light path per pixel sample)", si(pixels * a.spp as f64 / wall));
         println!("rays/s         {} ({} rays, {} of them shadow/connection rays)", si(rays / wall), rays, after.shadow_rays - before.shadow_rays);
+        // Node visits and triangle tests per ray: one sample with a counting build of the stages.
+        let mut counting = Renderer::new(&gpu, &scene, RenderSettings { count_traversal: true, ..settings.clone() })?;
+        counting.render_samples(1);
+        counting.wait()?;
+        let c = counting.stats()?;
+        if c.traversals > 0 {
+            println!(
+                "traversal      {:.2} node visits, {:.2} triangle tests per ray ({} rays counted; 4-wide BVH, {} nodes, depth {})",
+                c.node_visits as f64 / c.traversals as f64,
+                c.tri_tests as f64 / c.traversals as f64,
+                c.traversals,
+                counting.scene.wide_nodes,
+                counting.scene.wide_depth
+            );
+        }
+        drop(counting);
         // Per-stage GPU time, one sample at a time so the query set never fills.
         if gpu.timestamps {
             r.enable_profiling(&gpu)?;

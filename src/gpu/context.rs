@@ -1,6 +1,13 @@
 use anyhow::{anyhow, Context, Result};
 use std::sync::{Arc, Mutex};
 
+static FORCE_CHECKS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Every device created from now on builds shaders with naga's runtime checks (`--shader-checks`).
+pub fn force_shader_checks() {
+    FORCE_CHECKS.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// The adapter and device everything runs on. The adapter comes from the environment
 /// (`WGPU_BACKEND`, `WGPU_ADAPTER_NAME`), else the primary backends' default; the device gets the
 /// adapter's own limits (wgpu's defaults allow only 8 storage buffers per stage).
@@ -13,6 +20,9 @@ pub struct Gpu {
     pub info: wgpu::AdapterInfo,
     pub limits: wgpu::Limits,
     pub timestamps: bool,
+    /// naga's runtime checks in the shaders built from now on (`gpu::shader::create_module`):
+    /// off unless `DUALITY_SHADER_CHECKS=1` or `--shader-checks`.
+    shader_checks: std::sync::atomic::AtomicBool,
 }
 
 impl Gpu {
@@ -62,7 +72,17 @@ impl Gpu {
                 v.push(format!("{e:?}"));
             }
         }));
-        Ok(Gpu { errors, adapter, device, queue, info, limits, timestamps })
+        let checks = FORCE_CHECKS.load(std::sync::atomic::Ordering::Relaxed)
+            || std::env::var("DUALITY_SHADER_CHECKS").is_ok_and(|v| !v.is_empty() && v != "0");
+        Ok(Gpu { errors, adapter, device, queue, info, limits, timestamps, shader_checks: checks.into() })
+    }
+
+    pub fn shader_checks(&self) -> bool {
+        self.shader_checks.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    pub fn set_shader_checks(&self, on: bool) {
+        self.shader_checks.store(on, std::sync::atomic::Ordering::Relaxed);
     }
 
     pub fn describe(&self) -> String {

@@ -2,7 +2,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-pub use crate::bvh::BvhNode;
+pub use crate::bvh::wide::Bvh4Node;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -269,7 +269,10 @@ pub const MISS: u32 = u32::MAX;
 pub const NO_LIGHT: u32 = u32::MAX;
 pub const WORKGROUP: u32 = 64;
 pub const Q_COUNT: usize = 4;
-pub const S_COUNT: usize = 8;
+pub const S_COUNT: usize = 12;
+pub const S_TRAVERSALS: usize = 8;
+pub const S_NODE_VISITS: usize = 9;
+pub const S_TRI_TESTS: usize = 10;
 pub const S_RAYS: usize = 0;
 pub const S_SHADOW: usize = 2;
 pub const S_NONFINITE: usize = 4;
@@ -286,7 +289,7 @@ macro_rules! layout_of {
 
 pub fn shared_layouts() -> Vec<LayoutEntry> {
     vec![
-        layout_of!(BvhNode, "BvhNode", [lo, left_or_first, hi, count]),
+        layout_of!(Bvh4Node, "Bvh4Node", [lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, child, count]),
         layout_of!(Material, "Material", [
                 base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, base_tex, mr_tex, emissive_tex, pad0,
                 pad1, pad2

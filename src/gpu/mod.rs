@@ -1,6 +1,6 @@
 //! Device creation, shader composition and the structs shared with WGSL.
 
-mod context;
+pub mod context;
 pub mod layout;
 pub mod readback;
 pub mod shader;

@@ -25,6 +25,8 @@ pub const MODULES: &[(&str, &str)] = modules![
     "math",
     "sampling",
     "bvh",
+    "traversal_count",
+    "traversal_count_none",
     "camera",
     "interaction",
     "lights",
@@ -42,6 +44,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "stages/generate_light",
     "stages/shade_light",
     "stages/connect",
+    "stages/cache_light_vertices",
     "stages/generate_camera",
     "stages/shade_camera",
     "stages/splat",
@@ -80,9 +83,20 @@ pub fn declared_overrides<'a>(source: &str, constants: &[(&'a str, f64)]) -> Vec
         .collect()
 }
 
-pub fn create_module(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
-    device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    })
+/// Builds a module with naga's runtime checks (index clamping, loop counters, integer-division
+/// guards) only when `checks` is set. Without them every dynamic index must be in range by
+/// construction: buffer indices come from host-built data (triangle, material, light, texel
+/// indices all bounded when the scene is uploaded), the traversal stack is bounded by the
+/// builder's depth limit (`bvh::MAX_DEPTH`), vector components by `% 3`; every loop ends by
+/// construction (finite trees, bounded depths). The driver's robust buffer access stays on. The
+/// tests render both ways and require bitwise-identical images (tests/shader_checks.rs).
+pub fn create_module(device: &wgpu::Device, label: &str, source: &str, checks: bool) -> wgpu::ShaderModule {
+    let desc = wgpu::ShaderModuleDescriptor { label: Some(label), source: wgpu::ShaderSource::Wgsl(source.into()) };
+    if checks {
+        device.create_shader_module(desc)
+    } else {
+        // SAFETY: the WGSL is ours and in-range by construction, as argued above; wgpu still
+        // validates the module.
+        unsafe { device.create_shader_module_trusted(desc, wgpu::ShaderRuntimeChecks::unchecked()) }
+    }
 }

@@ -64,6 +64,24 @@ pub fn strategy_of(k: u32) -> (u32, u32) {
     (s, d + 2 - s)
 }
 
+/// How BDPT's camera vertices find light vertices to connect to (s ≥ 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Connections {
+    /// Every stored vertex of the light subpath traced for the same slot (Veach).
+    Paired,
+    /// N_c vertices drawn uniformly from all light vertices of the batch (Davidovič et al. 2014).
+    Cache,
+}
+
+impl fmt::Display for Connections {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Connections::Paired => "paired",
+            Connections::Cache => "cache",
+        })
+    }
+}
+
 #[derive(Clone, Debug)]
 pub struct RenderSettings {
     pub width: u32,
@@ -78,11 +96,15 @@ pub struct RenderSettings {
     /// Paths in flight per batch; `None` sizes it to the image and the device.
     pub batch_size: Option<u32>,
     pub mis: MisHeuristic,
+    /// BDPT's connections: paired light subpaths or the light vertex cache.
+    pub connections: Connections,
     /// Build pipelines for every feature instead of the scene's own (for measuring what
     /// specialisation buys).
     pub general_pipelines: bool,
     /// Keep the image of every (s, t) strategy with s + t − 2 ≤ this depth (LT and BDPT).
     pub strategy_depth: Option<u32>,
+    /// Build the stages with traversal counters (node visits, triangle tests: `Stats`).
+    pub count_traversal: bool,
 }
 
 impl Default for RenderSettings {
@@ -97,8 +119,10 @@ impl Default for RenderSettings {
             camera: None,
             batch_size: None,
             mis: MisHeuristic::Balance,
+            connections: Connections::Paired,
             general_pipelines: false,
             strategy_depth: None,
+            count_traversal: false,
         }
     }
 }
@@ -111,4 +135,8 @@ pub struct Stats {
     pub nonfinite_samples: u64,
     /// Splat sums or queues that would have overflowed (the image is then refused).
     pub overflows: u64,
+    /// With `count_traversal`: rays traced, BVH nodes visited, triangles tested.
+    pub traversals: u64,
+    pub node_visits: u64,
+    pub tri_tests: u64,
 }

@@ -15,6 +15,10 @@ pub struct SceneGpu {
     pub lights: Vec<Light>,
     pub alias: Vec<AliasEntry>,
     pub tri_count: u32,
+    /// The GPU's 4-wide BVH: node count, depth, traversal stack need.
+    pub wide_nodes: u32,
+    pub wide_depth: u32,
+    pub wide_stack: u32,
     /// Index of the environment light, and its map's size (0 × 0 without one).
     pub env_light: u32,
     pub env_size: (u32, u32),
@@ -112,6 +116,15 @@ impl SceneGpu {
         }
         let tris: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.p).collect();
         let bvh = bvh::build(&tris);
+        let wide = bvh.wide();
+        if wide.stack_need > bvh::wide::STACK_SIZE {
+            bail!(
+                "{}: the BVH needs a traversal stack of {} entries, over the shaders' {} (a pathologically deep tree)",
+                scene.path.display(),
+                wide.stack_need,
+                bvh::wide::STACK_SIZE
+            );
+        }
         let max_binding = gpu.limits.max_storage_buffer_binding_size as u64;
         let need = (bvh.triangles.len() * 48) as u64;
         if need > max_binding {
@@ -229,7 +242,7 @@ impl SceneGpu {
         });
         // (binding, buffer): bindings 6 (normals) and 7–9 (environment) exist only with the feature.
         let mut buffers = vec![
-            (1, storage_buffer(device, "bvh nodes", &bvh.nodes, none)),
+            (1, storage_buffer(device, "bvh nodes", &wide.nodes, none)),
             (2, storage_buffer(device, "triangle vertices", &verts, none)),
             (3, storage_buffer(device, "materials", &materials, none)),
             (4, storage_buffer(device, "lights", &lights, none)),
@@ -294,7 +307,12 @@ impl SceneGpu {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
         drop(group_entries);
         let buffers = buffers.into_iter().map(|(_, b)| b).collect();
-        Ok(SceneGpu { tri_count: bvh.triangles.len() as u32, env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, buffers })
+        Ok(SceneGpu {
+            tri_count: bvh.triangles.len() as u32,
+            wide_nodes: wide.nodes.len() as u32,
+            wide_depth: wide.depth,
+            wide_stack: wide.stack_need,
+            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, buffers })
     }
 
     /// Modules that depend on the scene's features (composition; see gpu/shader.rs).

@@ -25,7 +25,7 @@ fn probe_layout(device: &wgpu::Device, label: &str, read_only: &[bool]) -> wgpu:
 fn probe_pipeline(gpu: &Gpu, entry: &str, src: &str, layouts: &[Option<&wgpu::BindGroupLayout>], constants: &[(&str, f64)]) -> Result<wgpu::ComputePipeline> {
     let device = &gpu.device;
     gpu.checked(&format!("building {entry}"), || {
-        let module = shader::create_module(device, entry, src);
+        let module = shader::create_module(device, entry, src, gpu.shader_checks());
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: None, bind_group_layouts: layouts, immediate_size: 0 });
         device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(entry),
@@ -44,7 +44,7 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
     gpu.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
     let mut mods = vec!["types", "bindings_scene"];
     mods.extend(scene.feature_modules());
-    mods.extend(["math", "bvh", "tests/trace_rays"]);
+    mods.extend(["math", "bvh", "traversal_count_none", "tests/trace_rays"]);
     let src = shader::compose(&mods);
     let io_layout = probe_layout(device, "test rays", &[true, false]);
     let pipeline = probe_pipeline(gpu, "trace_rays", &src, &[Some(&scene.layout), Some(&io_layout)], &[])?;
@@ -107,7 +107,7 @@ pub fn light_queries(gpu: &Gpu, scene: &SceneGpu, queries: &[LightQuery]) -> Res
     gpu.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
     let mut mods = vec!["types", "bindings_scene"];
     mods.extend(scene.feature_modules());
-    mods.extend(["math", "sampling", "bvh", "lights", "tests/light_probe"]);
+    mods.extend(["math", "sampling", "bvh", "traversal_count_none", "lights", "tests/light_probe"]);
     let src = shader::compose(&mods);
     let constants = shader::declared_overrides(&src, &scene.overrides());
     let io_layout = probe_layout(device, "light probe", &[true, false]);

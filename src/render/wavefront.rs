@@ -4,14 +4,14 @@
 //!   pt:   generate → { intersect → shade → advance → shadow } × (D + 1) → accumulate
 //!   lt:   generate_light → { intersect → shade_light → advance → connect } × (D + 1) → splat
 //!   bdpt: generate_light → { intersect → shade_light → advance → connect } × (D + 1)
-//!         → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
+//!         → [cache_light_vertices] → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
 //!
 //! (`splat` runs once per pass, after all batches.) Each stage is one Rust call and one WGSL
 //! entry point of the same name.
 
 use super::profiler::{Profiler, StageTimes};
 use super::scene_gpu::{bind_all, storage_layout, SceneGpu};
-use super::{strategy_count, strategy_of, Integrator, MisHeuristic, RenderSettings, Stats};
+use super::{strategy_count, strategy_of, Connections, Integrator, MisHeuristic, RenderSettings, Stats};
 use crate::film::Film;
 use crate::gpu::layout::{self, BatchParams, ConnectionRay, FilmPixel, Globals, Hit, LightVertex, PathState, ShadowRay, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
@@ -38,6 +38,7 @@ fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
             ("shade_light", false),
             ("advance", true),
             ("connect", false),
+            ("cache_light_vertices", false),
             ("generate_camera", true),
             ("shade_camera", false),
             ("splat", false),
@@ -148,6 +149,7 @@ impl Renderer {
         let lv_count = if integrator == Integrator::Bdpt { b * max_lv as u64 } else { 1 };
         let light_vertices = rw_buffer(&device, "light vertices", lv_count * lv_size, none);
         let vertex_count = rw_buffer(&device, "light vertex counts", b * 4, none);
+        let vertex_offsets = rw_buffer(&device, "light vertex cache offsets", (b + 1) * 4, none);
         let splat_buf = rw_buffer(&device, "splat", if bidirectional { max_passes * pixels * 24 } else { 16 }, none);
         let strategy_depth = settings.strategy_depth.filter(|_| bidirectional);
         let strategy_images = strategy_depth.map(strategy_count).unwrap_or(0);
@@ -171,7 +173,7 @@ impl Renderer {
             }
         }
 
-        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 13 } else { 8 }, false);
+        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 14 } else { 8 }, false);
         let control_layout = storage_layout(&device, "control", 1, false);
         let batch_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("batch"),
@@ -189,7 +191,7 @@ impl Renderer {
         let wave = |qa: &wgpu::Buffer, qb: &wgpu::Buffer| {
             let mut all = vec![&paths, &hits, qa, qb, &shadow, &counters, &film, &stats];
             if bidirectional {
-                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies, &strategy_film]);
+                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies, &strategy_film, &vertex_offsets]);
             }
             bind_all(&device, "wavefront", &wave_layout, &all)
         };
@@ -229,6 +231,9 @@ impl Renderer {
         let mut overrides = scene.overrides();
         overrides.push(("MIS_POWER", if settings.mis == MisHeuristic::Power { 1.0 } else { 0.0 }));
         overrides.push(("BDPT", if integrator == Integrator::Bdpt { 1.0 } else { 0.0 }));
+        let cache = integrator == Integrator::Bdpt && settings.connections == Connections::Cache;
+        overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
+        overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
             let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
@@ -236,7 +241,7 @@ impl Renderer {
                 mods.push("bindings_control");
             }
             mods.extend(&feature_modules);
-            mods.extend(["passes", "rng", "math", "sampling", "bvh", "camera", "interaction", "lights", "microfacet", "bsdf"]);
+            mods.extend(["passes", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
                 mods.extend(["mis", "splat", "connection"]);
             }
@@ -245,7 +250,7 @@ impl Renderer {
             let src = shader::compose(&mods);
             let constants = shader::declared_overrides(&src, &overrides);
             gpu.checked(&format!("building stage '{name}'"), || {
-                let module = shader::create_module(&device, name, &src);
+                let module = shader::create_module(&device, name, &src, gpu.shader_checks());
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(name),
                     layout: Some(layout),
@@ -258,6 +263,9 @@ impl Renderer {
         };
         let mut pipelines = HashMap::new();
         for &(name, control) in stage_list(integrator) {
+            if name == "cache_light_vertices" && !cache {
+                continue; // only the stages the settings need
+            }
             let p = stage(name, if control { &with_control } else { &plain }, control)?;
             pipelines.insert(name, (p, control));
         }
@@ -381,6 +389,9 @@ impl Renderer {
             Integrator::Lt => self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect"),
             Integrator::Bdpt => {
                 self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect");
+                if self.settings.connections == Connections::Cache {
+                    self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
+                }
                 self.subpaths(enc, pending, params_offset, groups, "generate_camera", "shade_camera", "connect");
             }
         }
@@ -543,6 +554,9 @@ impl Renderer {
             shadow_rays: wide(layout::S_SHADOW),
             nonfinite_samples: s[layout::S_NONFINITE] as u64,
             overflows: s[layout::S_OVERFLOW] as u64,
+            traversals: s[layout::S_TRAVERSALS] as u64,
+            node_visits: s[layout::S_NODE_VISITS] as u64,
+            tri_tests: s[layout::S_TRI_TESTS] as u64,
         })
     }
 

@@ -51,7 +51,7 @@ impl Display {
         });
         let src = shader::compose(&["types", "display"]);
         let pipeline = gpu.checked("building the display stage", || {
-            let module = shader::create_module(device, "display", &src);
+            let module = shader::create_module(device, "display", &src, gpu.shader_checks());
             let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: None, bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
             device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some("display"),
