@@ -156,54 +156,79 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
         let enter = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4f(0.0)));
         let exit = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1)) * widen;
         let hit = enter <= min(exit, vec4f(best.t)) & (n.count != vec4u(EMPTY_SLOT));
-        // Leaves first: a closer hit shrinks best.t before any subtree is pushed.
-        let leaf = hit & (n.count != vec4u(0u));
-        if any(leaf) {
-            for (var k = 0u; k < 4u; k++) {
-                if !leaf[k] {
-                    continue;
-                }
-                let first = n.child[k];
-                for (var i = first; i < first + n.count[k]; i++) {
-                    if COUNT_TRAVERSAL {
-                        tests += 1u;
-                    }
-                    let h = intersect_triangle(r, best.t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
-                    if h.x > 0.0 {
-                        best = Hit(h.x, i, h.y, h.z);
-                        if any_hit {
-                            count_traversal(visits, tests);
-                            return best;
-                        }
-                    }
+        // Leaves first: a closer hit shrinks best.t before any subtree is pushed. The triangles
+        // of all hit leaf children form one run per invocation (j → child k by the prefix sums
+        // of their counts), so invocations that run in lockstep (a SIMD group on a CPU adapter,
+        // a warp on a GPU) test their own leaves together instead of one child slot at a time.
+        let c = select(vec4u(0u), n.count, hit & (n.count != vec4u(0u)));
+        let p1 = c.x;
+        let p2 = p1 + c.y;
+        let p3 = p2 + c.z;
+        let run = p3 + c.w;
+        var found = false;
+        for (var j = 0u; j < run; j++) {
+            let in1 = j >= p1;
+            let in2 = j >= p2;
+            let in3 = j >= p3;
+            let start = select(select(select(0u, p1, in1), p2, in2), p3, in3);
+            let first = select(select(select(n.child.x, n.child.y, in1), n.child.z, in2), n.child.w, in3);
+            let i = first + j - start;
+            if COUNT_TRAVERSAL {
+                tests += 1u;
+            }
+            let h = intersect_triangle(r, best.t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
+            if h.x > 0.0 {
+                best = Hit(h.x, i, h.y, h.z);
+                found = true;
+                if any_hit {
+                    break;
                 }
             }
         }
-        // Interior children still in reach, pushed farthest first so the nearest is popped next.
+        if any_hit && found {
+            break;
+        }
+        // Interior children still in reach, sorted far to near by a sorting network (no
+        // per-invocation indexing), pushed farthest first so the nearest is popped next.
         let inner = hit & (n.count == vec4u(0u)) & (enter <= vec4f(best.t));
         if any(inner) {
-            var dist = select(vec4f(-1.0), enter, inner);
-            for (var j = 0u; j < 4u; j++) {
-                // The farthest remaining child (entry distance −1 marks none left).
-                var far = 0u;
-                for (var k = 1u; k < 4u; k++) {
-                    if dist[k] > dist[far] {
-                        far = k;
-                    }
-                }
-                if dist[far] < 0.0 {
-                    break;
-                }
-                if sp >= STACK_REGS {
-                    stack_spill[spill + sp - STACK_REGS] = top1.w;
-                }
-                top1 = vec4u(top0.w, top1.xyz);
-                top0 = vec4u(n.child[far], top0.xyz);
-                sp += 1u;
-                dist[far] = -1.0;
-            }
+            let dist = select(vec4f(-1.0), enter, inner);
+            var d0 = dist.x; var c0 = n.child.x;
+            var d1 = dist.y; var c1 = n.child.y;
+            var d2 = dist.z; var c2 = n.child.z;
+            var d3 = dist.w; var c3 = n.child.w;
+            sort_pair(&d0, &c0, &d1, &c1);
+            sort_pair(&d2, &c2, &d3, &c3);
+            sort_pair(&d0, &c0, &d2, &c2);
+            sort_pair(&d1, &c1, &d3, &c3);
+            sort_pair(&d1, &c1, &d2, &c2);
+            push_node(&top0, &top1, &sp, c0, d0 >= 0.0, spill);
+            push_node(&top0, &top1, &sp, c1, d1 >= 0.0, spill);
+            push_node(&top0, &top1, &sp, c2, d2 >= 0.0, spill);
+            push_node(&top0, &top1, &sp, c3, d3 >= 0.0, spill);
         }
     }
     count_traversal(visits, tests);
     return best;
+}
+
+// Compare-exchange: the larger distance first.
+fn sort_pair(da: ptr<function, f32>, ca: ptr<function, u32>, db: ptr<function, f32>, cb: ptr<function, u32>) {
+    let swap = *da < *db;
+    let d = *da;
+    let c = *ca;
+    *da = select(d, *db, swap);
+    *ca = select(c, *cb, swap);
+    *db = select(*db, d, swap);
+    *cb = select(*cb, c, swap);
+}
+
+// Pushes node x when `valid`: the register part shifts down, its bottom entry spills.
+fn push_node(top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, x: u32, valid: bool, spill: u32) {
+    if valid && *sp >= STACK_REGS {
+        stack_spill[spill + *sp - STACK_REGS] = (*top1).w;
+    }
+    *top1 = select(*top1, vec4u((*top0).w, (*top1).xyz), valid);
+    *top0 = select(*top0, vec4u(x, (*top0).xyz), valid);
+    *sp += select(0u, 1u, valid);
 }
