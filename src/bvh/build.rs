@@ -1,5 +1,5 @@
-//! Binned SAH build (Wald 2007): 16 bins per axis, all three axes; subtrees built in parallel
-//! with rayon where they are large enough to pay for it.
+//! Binned SAH build (Wald 2007): 16 bins per axis, all three axes binned in one pass; large
+//! nodes binned and subtrees built in parallel with rayon where they are large enough to pay.
 
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
 use glam::Vec3;
@@ -8,6 +8,8 @@ use std::time::Instant;
 const BINS: usize = 16;
 const MAX_LEAF: usize = 8;
 const PARALLEL_THRESHOLD: usize = 4096;
+/// Nodes with at least this many primitives are binned in parallel chunks.
+const PARALLEL_BINNING: usize = 1 << 16;
 
 #[derive(Clone, Copy)]
 struct Aabb {
@@ -91,7 +93,8 @@ fn build_range(prims: &mut [Prim], offset: usize, depth: usize) -> Node {
             }
             let lo = cbounds.lo[axis];
             let scale = BINS as f32 / extent[axis];
-            partition(prims, |p| (((p.centroid[axis] - lo) * scale) as usize).min(BINS - 1) <= bin)
+            // The same arithmetic as `bin`, so every primitive goes to the side it was binned on.
+            partition(prims, |p| ((((p.centroid[axis] - lo) * scale).max(0.0)) as usize).min(BINS - 1) <= bin)
         }
         None if n <= MAX_LEAF => return leaf,
         // All centroids coincide: split by count so leaves stay small.
@@ -107,21 +110,52 @@ fn build_range(prims: &mut [Prim], offset: usize, depth: usize) -> Node {
     Node::Interior { bounds, children: Box::new((l, r)) }
 }
 
-/// Best (axis, last bin of the left side, SAH cost) over 16 bins on each axis.
+/// Per-axis bins: bounds and counts of the primitives whose centroid falls in each bin.
+type Bins = [[(Aabb, usize); BINS]; 3];
+
+/// Bins a run of primitives on all three axes in one pass over them.
+fn bin(prims: &[Prim], lo: Vec3, scale: Vec3) -> Bins {
+    let mut bins = [[(Aabb::EMPTY, 0usize); BINS]; 3];
+    for p in prims {
+        let b = ((p.centroid - lo) * scale).max(Vec3::ZERO);
+        for axis in 0..3 {
+            let k = (b[axis] as usize).min(BINS - 1);
+            let bin = &mut bins[axis][k];
+            bin.0.grow(&p.bounds);
+            bin.1 += 1;
+        }
+    }
+    bins
+}
+
+fn merge(mut a: Bins, b: Bins) -> Bins {
+    for axis in 0..3 {
+        for k in 0..BINS {
+            a[axis][k].0.grow(&b[axis][k].0);
+            a[axis][k].1 += b[axis][k].1;
+        }
+    }
+    a
+}
+
+/// Best (axis, last bin of the left side, SAH cost) over 16 bins on each axis, all three binned
+/// in one pass. Large nodes are binned in parallel chunks (bins merge exactly: the result does
+/// not depend on the chunking).
 fn best_split(prims: &[Prim], cbounds: &Aabb, parent_area: f32) -> Option<(usize, usize, f32)> {
+    use rayon::prelude::*;
     let extent = cbounds.hi - cbounds.lo;
+    let scale = Vec3::select(extent.cmpgt(Vec3::ZERO), Vec3::splat(BINS as f32) / extent, Vec3::ZERO);
+    let all = if prims.len() >= PARALLEL_BINNING {
+        prims.par_chunks(PARALLEL_BINNING / 4).map(|c| bin(c, cbounds.lo, scale)).reduce(|| [[(Aabb::EMPTY, 0usize); BINS]; 3], merge)
+    } else {
+        bin(prims, cbounds.lo, scale)
+    };
     let mut best: Option<(usize, usize, f32)> = None;
     for axis in 0..3 {
         if !(extent[axis] > 0.0) {
             continue;
         }
-        let scale = BINS as f32 / extent[axis];
-        let mut bins = [(Aabb::EMPTY, 0usize); BINS];
-        for p in prims {
-            let b = (((p.centroid[axis] - cbounds.lo[axis]) * scale) as usize).min(BINS - 1);
-            bins[b].0.grow(&p.bounds);
-            bins[b].1 += 1;
-        }
+        let bins = &all[axis];
         // Sweep from the right to get areas and counts of every right side.
         let mut right_area = [0f32; BINS];
         let mut right_count = [0usize; BINS];
