@@ -174,10 +174,14 @@ pub fn converge_cmd(a: ConvergeArgs) -> Result<()> {
     if a.integrators.is_empty() {
         bail!("--integrators: name at least one of pt, lt, bdpt");
     }
-    let base = a.settings.settings()?;
+    let mut base = a.settings.settings()?;
     let reference = match &a.reference {
         Some(p) => {
             let (w, h, px) = read_exr(p)?;
+            // Without --width/--height the series render at the reference's resolution.
+            if a.settings.width.is_none() && a.settings.height.is_none() {
+                (base.width, base.height) = (w, h);
+            }
             if (w, h) != (base.width, base.height) {
                 bail!("{}: the reference is {w}×{h}; render at --width {w} --height {h}", p.display());
             }

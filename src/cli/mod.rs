@@ -41,12 +41,12 @@ enum Command {
 
 #[derive(Args, Clone)]
 pub struct SettingsArgs {
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 512)]
-    pub width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 512)]
-    pub height: u32,
+    /// Image width in pixels [default: 512; converge: the reference's].
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height in pixels [default: 512; converge: the reference's].
+    #[arg(long)]
+    pub height: Option<u32>,
     #[arg(long, value_enum, default_value_t = Integrator::Pt)]
     pub integrator: Integrator,
     /// Maximum number of scattering events per path (1 = direct lighting only).
@@ -77,8 +77,9 @@ pub struct SettingsArgs {
 
 impl SettingsArgs {
     pub fn settings(&self) -> Result<RenderSettings> {
-        if self.width == 0 || self.height == 0 || self.width > 16384 || self.height > 16384 {
-            bail!("--width and --height must be between 1 and 16384 (got {}×{})", self.width, self.height);
+        let (width, height) = (self.width.unwrap_or(512), self.height.unwrap_or(512));
+        if width == 0 || height == 0 || width > 16384 || height > 16384 {
+            bail!("--width and --height must be between 1 and 16384 (got {width}×{height})");
         }
         if self.max_depth > 1024 {
             bail!("--max-depth {} is over the limit of 1024", self.max_depth);
@@ -87,8 +88,8 @@ impl SettingsArgs {
             bail!("--batch must be at least 1");
         }
         Ok(RenderSettings {
-            width: self.width,
-            height: self.height,
+            width,
+            height,
             integrator: self.integrator,
             max_depth: self.max_depth,
             rr_depth: if self.no_rr { u32::MAX } else { self.rr_depth },

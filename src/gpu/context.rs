@@ -1,6 +1,21 @@
 use anyhow::{anyhow, Context, Result};
 use std::sync::{Arc, Mutex};
 
+/// Mesa's device-select Vulkan layer asks libwayland for a display when adapters are enumerated;
+/// without XDG_RUNTIME_DIR libwayland prints "error: XDG_RUNTIME_DIR is invalid or not set" on
+/// every device creation although nothing is wrong (no Wayland display can exist then). Before
+/// the first Vulkan instance, an unset XDG_RUNTIME_DIR is pointed at the temporary directory,
+/// where the probe simply finds no display. `Once` orders this before any Vulkan call of any
+/// thread (every instance is made here), so no driver thread reads the environment meanwhile.
+fn quiet_wayland_probe() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        if std::env::var_os("XDG_RUNTIME_DIR").is_none_or(|v| v.is_empty()) && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+            std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+        }
+    });
+}
+
 static FORCE_CHECKS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// Every device created from now on builds shaders with naga's runtime checks (`--shader-checks`).
@@ -30,11 +45,17 @@ impl Gpu {
         Self::request(&Self::instance(), None)
     }
 
-    /// Primary backends unless WGPU_BACKEND says otherwise: GL would add a second llvmpipe.
+    /// Primary backends unless WGPU_BACKEND says otherwise (set but empty counts as unset): GL
+    /// would add a second llvmpipe.
     pub fn instance() -> wgpu::Instance {
+        quiet_wayland_probe();
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
         desc.backends = wgpu::Backends::PRIMARY;
-        wgpu::Instance::new(desc.with_env())
+        let mut desc = desc.with_env();
+        if std::env::var("WGPU_BACKEND").is_ok_and(|v| v.trim().is_empty()) {
+            desc.backends = wgpu::Backends::PRIMARY;
+        }
+        wgpu::Instance::new(desc)
     }
 
     /// A device on an adapter that can present to `surface` (the viewer's window).
