@@ -1,6 +1,7 @@
 //! The `duality` command line: render, info, bench, reference, converge.
 
 mod accuracy;
+mod shares;
 
 use crate::film::{write_image, ImageFormat};
 use crate::gpu::Gpu;
@@ -35,6 +36,8 @@ enum Command {
     Reference(accuracy::ReferenceArgs),
     /// Error against time for each integrator (or a knob sweep): CSV, log-log plot, equal-time images.
     Converge(accuracy::ConvergeArgs),
+    /// Merge shares of one render (EXRs from `render --sample-offset`) into their spp-weighted mean.
+    Merge(shares::MergeArgs),
     /// Open a window that shows the render converging (egui on the same GPU pipeline).
     View(crate::viewer::ViewArgs),
 }
@@ -101,6 +104,7 @@ impl SettingsArgs {
             general_pipelines: false,
             strategy_depth: None,
             count_traversal: false,
+            sample_offset: 0,
         })
     }
 }
@@ -128,6 +132,10 @@ struct RenderArgs {
     /// Path depth (s + t − 2) up to which --strategies writes images.
     #[arg(long, default_value_t = 3)]
     strategies_depth: u32,
+    /// Index of the first sample: renders samples K .. K + spp of the sequence (a share of a
+    /// bigger render, for `duality merge`).
+    #[arg(long, default_value_t = 0, value_name = "K")]
+    sample_offset: u32,
 }
 
 #[derive(Args)]
@@ -153,6 +161,7 @@ pub fn run() -> Result<()> {
         Command::Info { scene } => info(&scene),
         Command::Bench(a) => bench(a),
         Command::Reference(a) => accuracy::reference(a),
+        Command::Merge(a) => shares::merge(a),
         Command::Converge(a) => accuracy::converge_cmd(a),
         Command::View(a) => crate::viewer::run(a),
     }
@@ -223,6 +232,10 @@ fn render(a: RenderArgs) -> Result<()> {
         bail!("--spp must be at least 1");
     }
     let mut settings = a.settings.settings()?;
+    settings.sample_offset = a.sample_offset;
+    if a.time.is_some() && a.sample_offset > 0 {
+        bail!("--sample-offset needs --spp: a share must know which samples it holds before it starts");
+    }
     if let Some(dir) = &a.strategies {
         if settings.integrator == Integrator::Pt {
             bail!("--strategies needs --integrator lt or bdpt (path tracing has one strategy per depth)");
@@ -274,7 +287,16 @@ fn render(a: RenderArgs) -> Result<()> {
     if stats.overflows > 0 {
         bail!("{} splat sums or connection queues overflowed: the image would be wrong, so none was written", stats.overflows);
     }
-    write_image(&a.output, film.width, film.height, &film.mean(), a.exposure)?;
+    if settings.sample_offset as u64 + film.spp as u64 > u32::MAX as u64 {
+        bail!("--sample-offset {} + {} spp runs past the sample index range", settings.sample_offset, film.spp);
+    }
+    match format {
+        ImageFormat::Exr => {
+            let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
+            crate::film::exr_io::write_exr(&a.output, film.width, film.height, crate::film::exr_io::rgb_channels("", &film.mean(), ["R", "G", "B"]), &meta)?;
+        }
+        ImageFormat::Png => write_image(&a.output, film.width, film.height, &film.mean(), a.exposure)?,
+    }
     if let Some(dir) = &a.strategies {
         for ((s, t), weighted, unweighted) in r.strategy_images()? {
             write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted.mean(), 0.0)?;
@@ -297,7 +319,6 @@ fn render(a: RenderArgs) -> Result<()> {
     if stats.nonfinite_samples > 0 {
         eprintln!("warning: {} non-finite samples were dropped", stats.nonfinite_samples);
     }
-    let _ = format;
     Ok(())
 }
 

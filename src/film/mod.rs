@@ -1,5 +1,6 @@
 //! The film: per-pixel sums of the measurement (box filter), and images written from it.
 
+pub mod exr_io;
 mod font;
 mod output;
 pub mod plot;

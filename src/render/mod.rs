@@ -103,6 +103,10 @@ pub struct RenderSettings {
     pub general_pipelines: bool,
     /// Keep the image of every (s, t) strategy with s + t − 2 ≤ this depth (LT and BDPT).
     pub strategy_depth: Option<u32>,
+    /// Index of the first sample (`--sample-offset`): a render of N samples from K computes exactly
+    /// samples K .. K + N of the sequence a render from 0 would (each is a hash of pixel, sample
+    /// index and seed), so shares merge into one render.
+    pub sample_offset: u32,
     /// Build the stages with traversal counters (node visits, triangle tests: `Stats`).
     pub count_traversal: bool,
 }
@@ -122,6 +126,7 @@ impl Default for RenderSettings {
             connections: Connections::Paired,
             general_pipelines: false,
             strategy_depth: None,
+            sample_offset: 0,
             count_traversal: false,
         }
     }

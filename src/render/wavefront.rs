@@ -450,7 +450,7 @@ impl Renderer {
         let mut slot = 0;
         while left > 0 && slot < PARAM_SLOTS {
             let size = self.batch_size.min(pixels - self.cursor).min(left);
-            pending.push((slot, BatchParams { batch_start: self.cursor, batch_size: size, sample_index: self.samples, passes: 1 }));
+            pending.push((slot, BatchParams { batch_start: self.cursor, batch_size: size, sample_index: self.settings.sample_offset + self.samples, passes: 1 }));
             let offset = slot * self.params_stride as u32;
             self.encode_batch(&mut enc, &mut pending, offset, size);
             slot += 1;
@@ -491,7 +491,7 @@ impl Renderer {
                 let slot = next_slot;
                 next_slot += 1;
                 offset = slot * self.params_stride as u32;
-                pending.push((slot, BatchParams { batch_start: start, batch_size: size, sample_index: self.samples, passes }));
+                pending.push((slot, BatchParams { batch_start: start, batch_size: size, sample_index: self.settings.sample_offset + self.samples, passes }));
                 self.encode_batch(&mut enc, &mut pending, offset, size);
                 start += size;
                 if next_slot == PARAM_SLOTS && start < end {
