@@ -53,3 +53,15 @@ fn every_stage_validates() {
         }
     }
 }
+
+/// The first-hit stage composes and validates for either feature variant.
+#[test]
+fn aov_stage_validates() {
+    for (normals, environment, textures) in [("normals", "environment", "textures"), ("normals_none", "environment_none", "textures_none")] {
+        let src = shader::compose(&[
+            "types", "bindings_scene", "bindings_aov", normals, environment, textures, "passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov",
+        ]);
+        let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("aov: {}", e.emit_to_string(&src)));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all()).validate(&module).unwrap_or_else(|e| panic!("aov ({normals}): {e:?}"));
+    }
+}

@@ -3,6 +3,7 @@
 mod accuracy;
 mod shares;
 
+use crate::film::exr_io::rgb_channels;
 use crate::film::{write_image, ImageFormat};
 use crate::gpu::Gpu;
 use crate::render::{Connections, Integrator, MisHeuristic, RenderSettings, Renderer, StageTimes};
@@ -105,6 +106,7 @@ impl SettingsArgs {
             strategy_depth: None,
             count_traversal: false,
             sample_offset: 0,
+            aovs: false,
         })
     }
 }
@@ -126,8 +128,9 @@ struct RenderArgs {
     /// PNG exposure in stops (PNG = clamp(2^exposure × value), sRGB-encoded).
     #[arg(long, default_value_t = 0.0)]
     exposure: f32,
-    /// Also write every (s, t) strategy's image, MIS-weighted and unweighted, into DIR (lt, bdpt).
-    #[arg(long, value_name = "DIR")]
+    /// Also write every (s, t) strategy's image, MIS-weighted and unweighted, into DIR (lt,
+    /// bdpt), or, for a path ending in .exr, as the layers of one multi-layer EXR.
+    #[arg(long, value_name = "DIR|FILE.exr")]
     strategies: Option<PathBuf>,
     /// Path depth (s + t − 2) up to which --strategies writes images.
     #[arg(long, default_value_t = 3)]
@@ -136,6 +139,17 @@ struct RenderArgs {
     /// bigger render, for `duality merge`).
     #[arg(long, default_value_t = 0, value_name = "K")]
     sample_offset: u32,
+    /// First-hit buffers to write as layers of the EXR (albedo.RGB, normal.XYZ, depth.Z), for
+    /// denoisers (Open Image Denoise) and inspection (tev).
+    #[arg(long, value_enum, value_delimiter = ',')]
+    aov: Vec<Aov>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
+enum Aov {
+    Albedo,
+    Normal,
+    Depth,
 }
 
 #[derive(Args)]
@@ -233,6 +247,13 @@ fn render(a: RenderArgs) -> Result<()> {
     }
     let mut settings = a.settings.settings()?;
     settings.sample_offset = a.sample_offset;
+    let mut aovs = a.aov.clone();
+    aovs.sort();
+    aovs.dedup();
+    settings.aovs = !aovs.is_empty();
+    if settings.aovs && format != ImageFormat::Exr {
+        bail!("--aov needs an .exr output (the buffers are layers of one multi-layer EXR)");
+    }
     if a.time.is_some() && a.sample_offset > 0 {
         bail!("--sample-offset needs --spp: a share must know which samples it holds before it starts");
     }
@@ -240,7 +261,8 @@ fn render(a: RenderArgs) -> Result<()> {
         if settings.integrator == Integrator::Pt {
             bail!("--strategies needs --integrator lt or bdpt (path tracing has one strategy per depth)");
         }
-        if !dir.is_dir() {
+        let one_file = dir.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        if !one_file && !dir.is_dir() {
             std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("{}: cannot create directory: {e}", dir.display()))?;
         }
         if a.strategies_depth > 8 {
@@ -293,14 +315,36 @@ fn render(a: RenderArgs) -> Result<()> {
     match format {
         ImageFormat::Exr => {
             let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
-            crate::film::exr_io::write_exr(&a.output, film.width, film.height, crate::film::exr_io::rgb_channels("", &film.mean(), ["R", "G", "B"]), &meta)?;
+            let mut channels = rgb_channels("", &film.mean(), ["R", "G", "B"]);
+            if let Some([albedo, normal, depth]) = r.aov_images()? {
+                for aov in &aovs {
+                    channels.extend(match aov {
+                        Aov::Albedo => rgb_channels("albedo", &albedo, ["R", "G", "B"]),
+                        Aov::Normal => rgb_channels("normal", &normal, ["X", "Y", "Z"]),
+                        Aov::Depth => rgb_channels("depth", &depth, ["Z", "", ""]).into_iter().take(1).collect(),
+                    });
+                }
+            }
+            crate::film::exr_io::write_exr(&a.output, film.width, film.height, channels, &meta)?;
         }
         ImageFormat::Png => write_image(&a.output, film.width, film.height, &film.mean(), a.exposure)?,
     }
     if let Some(dir) = &a.strategies {
-        for ((s, t), weighted, unweighted) in r.strategy_images()? {
-            write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted.mean(), 0.0)?;
-            write_image(&dir.join(format!("s{s}_t{t}_unweighted.exr")), film.width, film.height, &unweighted.mean(), 0.0)?;
+        let images = r.strategy_images()?;
+        if dir.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr")) {
+            // One file: the combined image, then a layer per strategy and weighting.
+            let mut channels = rgb_channels("", &film.mean(), ["R", "G", "B"]);
+            for ((s, t), weighted, unweighted) in &images {
+                channels.extend(rgb_channels(&format!("s{s}_t{t}_weighted"), &weighted.mean(), ["R", "G", "B"]));
+                channels.extend(rgb_channels(&format!("s{s}_t{t}_unweighted"), &unweighted.mean(), ["R", "G", "B"]));
+            }
+            let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
+            crate::film::exr_io::write_exr(dir, film.width, film.height, channels, &meta)?;
+        } else {
+            for ((s, t), weighted, unweighted) in images {
+                write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted.mean(), 0.0)?;
+                write_image(&dir.join(format!("s{s}_t{t}_unweighted.exr")), film.width, film.height, &unweighted.mean(), 0.0)?;
+            }
         }
         eprintln!("strategy images (s + t − 2 ≤ {}) written to {}", a.strategies_depth, dir.display());
     }

@@ -107,6 +107,8 @@ pub struct RenderSettings {
     /// samples K .. K + N of the sequence a render from 0 would (each is a hash of pixel, sample
     /// index and seed), so shares merge into one render.
     pub sample_offset: u32,
+    /// Also accumulate first-hit albedo, normal and depth per pixel (`aov` stage).
+    pub aovs: bool,
     /// Build the stages with traversal counters (node visits, triangle tests: `Stats`).
     pub count_traversal: bool,
 }
@@ -127,6 +129,7 @@ impl Default for RenderSettings {
             general_pipelines: false,
             strategy_depth: None,
             sample_offset: 0,
+            aovs: false,
             count_traversal: false,
         }
     }

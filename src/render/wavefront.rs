@@ -71,6 +71,8 @@ pub struct Renderer {
     /// First pixel of the pass in progress (0 between passes): see `render_paths`.
     pub cursor: u32,
     splats: [wgpu::Buffer; 2],
+    /// First-hit buffers (`aov` stage): pipeline, its group 1, the per-pixel sums.
+    aov: Option<(wgpu::ComputePipeline, wgpu::BindGroup, wgpu::Buffer)>,
     globals: Globals,
     profiler: Option<Profiler>,
 }
@@ -261,6 +263,35 @@ impl Renderer {
                 })
             })
         };
+        let aov = if settings.aovs {
+            let aov_film = rw_buffer(&device, "aov film", pixels * 48, none);
+            let aov_layout = storage_layout(&device, "aov", 1, false);
+            let group = bind_all(&device, "aov", &aov_layout, &[&aov_film]);
+            let pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("aov"),
+                bind_group_layouts: &[Some(&scene.layout), Some(&aov_layout), Some(&batch_layout)],
+                immediate_size: 0,
+            });
+            let mut mods = vec!["types", "bindings_scene", "bindings_aov"];
+            mods.extend(&feature_modules);
+            mods.extend(["passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov"]);
+            let src = shader::compose(&mods);
+            let constants = shader::declared_overrides(&src, &overrides);
+            let pipeline = gpu.checked("building stage 'aov'", || {
+                let module = shader::create_module(&device, "aov", &src, gpu.shader_checks());
+                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some("aov"),
+                    layout: Some(&pl),
+                    module: &module,
+                    entry_point: Some("aov"),
+                    compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, zero_initialize_workgroup_memory: false },
+                    cache: None,
+                })
+            })?;
+            Some((pipeline, group, aov_film))
+        } else {
+            None
+        };
         let mut pipelines = HashMap::new();
         for &(name, control) in stage_list(integrator) {
             if name == "cache_light_vertices" && !cache {
@@ -316,6 +347,7 @@ impl Renderer {
             args,
             counters,
             splats: [splat_buf.clone(), strategies.clone()],
+            aov,
             cursor: 0,
             strategy_film,
             strategy_images,
@@ -429,6 +461,32 @@ impl Renderer {
         }
     }
 
+    /// The first-hit buffers of the passes of the batch whose parameters are at `params_offset`.
+    fn encode_aov(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32) {
+        let Some((pipeline, group, _)) = &self.aov else { return };
+        let ts_index = self.profiler.as_mut().and_then(|p| p.next("aov"));
+        let timestamp_writes = match (&self.profiler, ts_index) {
+            (Some(p), Some(i)) => Some(wgpu::ComputePassTimestampWrites { query_set: &p.query_set, beginning_of_pass_write_index: Some(i), end_of_pass_write_index: Some(i + 1) }),
+            _ => None,
+        };
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("aov"), timestamp_writes });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.scene.bind_group, &[]);
+        pass.set_bind_group(1, group, &[]);
+        pass.set_bind_group(2, &self.batch_group, &[params_offset]);
+        pass.dispatch_workgroups((self.settings.width * self.settings.height).div_ceil(WORKGROUP), 1, 1);
+    }
+
+    /// Mean first-hit albedo, normal and depth per pixel (`aovs` on), over the samples so far.
+    pub fn aov_images(&self) -> Result<Option<[Vec<glam::Vec3>; 3]>> {
+        let Some((_, _, buf)) = &self.aov else { return Ok(None) };
+        let n = self.pixels() as usize;
+        let v: Vec<[f32; 4]> = readback::read(&self.device, &self.queue, buf, 3 * n)?;
+        let k = 1.0 / self.samples.max(1) as f32;
+        let img = |j: usize| (0..n).map(|i| glam::Vec3::new(v[3 * i + j][0], v[3 * i + j][1], v[3 * i + j][2]) * k).collect();
+        Ok(Some([img(0), img(1), img(2)]))
+    }
+
     /// Paths waiting for the next bounce (after the submitted work completes); None if the
     /// readback failed (then every bounce is encoded, as if some were alive).
     fn rays_queued(&self) -> Option<u32> {
@@ -503,6 +561,7 @@ impl Renderer {
             if self.settings.integrator != Integrator::Pt {
                 self.stage(&mut enc, "splat", 0, offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
             }
+            self.encode_aov(&mut enc, offset);
             if next_slot == PARAM_SLOTS {
                 let done = std::mem::replace(&mut enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
                 self.submit(done, &mut pending);
@@ -614,6 +673,9 @@ impl Renderer {
         enc.clear_buffer(&self.strategy_film, 0, None);
         for b in &self.splats {
             enc.clear_buffer(b, 0, None); // a pass in progress is dropped
+        }
+        if let Some((_, _, b)) = &self.aov {
+            enc.clear_buffer(b, 0, None);
         }
         self.cursor = 0;
         self.queue.submit([enc.finish()]);
