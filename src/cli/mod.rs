@@ -143,6 +143,10 @@ struct RenderArgs {
     /// denoisers (Open Image Denoise) and inspection (tev).
     #[arg(long, value_enum, value_delimiter = ',')]
     aov: Vec<Aov>,
+    /// Stream the image to a running tev while rendering (tev's TCP protocol, as pbrt-v4's
+    /// --display-server); default address 127.0.0.1:14158.
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = "127.0.0.1:14158")]
+    tev: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, clap::ValueEnum)]
@@ -274,6 +278,30 @@ fn render(a: RenderArgs) -> Result<()> {
     let gpu = Gpu::new()?;
     let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
     let pixels = settings.width as u64 * settings.height as u64;
+    let mut tev = match &a.tev {
+        Some(addr) => {
+            let name = a.output.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "duality".into());
+            match crate::film::tev::Tev::connect(addr, &name, settings.width, settings.height) {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    eprintln!("warning: {e:#}; rendering without it");
+                    None
+                }
+            }
+        }
+        None => None,
+    };
+    // The current mean to tev (between chunks; a lost connection ends the stream, not the render).
+    let mut show = |r: &Renderer| -> Result<()> {
+        if let Some(t) = &mut tev {
+            let film = r.film()?;
+            if let Err(e) = t.update(&film.mean()) {
+                eprintln!("warning: {e:#}; no more updates to tev");
+                tev = None;
+            }
+        }
+        Ok(())
+    };
     let start = Instant::now();
     // Chunks sized to about a quarter second, so progress and --time stay responsive.
     let mut chunk = 1u32;
@@ -286,6 +314,7 @@ fn render(a: RenderArgs) -> Result<()> {
                 r.wait()?;
                 chunk = next_chunk(chunk, t0.elapsed(), u32::MAX);
                 p.update(start.elapsed().as_secs() as u64, r.samples);
+                show(&r)?;
             }
             p.finish();
         }
@@ -299,6 +328,7 @@ fn render(a: RenderArgs) -> Result<()> {
                 r.wait()?;
                 chunk = next_chunk(n, t0.elapsed(), spp);
                 p.update(r.samples as u64, r.samples);
+                show(&r)?;
             }
             p.finish();
         }

@@ -4,6 +4,7 @@ pub mod exr_io;
 mod font;
 mod output;
 pub mod plot;
+pub mod tev;
 
 pub use output::{read_exr, write_atomic, write_image, ImageFormat};
 
