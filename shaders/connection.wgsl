@@ -34,8 +34,11 @@ fn extend_subpath(p: u32, path_in: SubpathState, m: Material, si: Interaction, w
     advance_mis(&path, m, si, wo, bs);
     path.beta *= bs.weight;
     if path.length >= globals.rr_depth {
-        // pbrt-v4: survive with probability max component of the throughput.
-        let q = max(0.0, 1.0 - max3(path.beta));
+        // Survive with probability the max component of the throughput relative to the
+        // subpath's start (pbrt-v4 uses the absolute throughput, which for light subpaths scales
+        // with the light's area and brightness: a 10⁻⁴ m scene then kills nearly every light
+        // subpath, unbiased but with hardly any of them surviving to carry the light).
+        let q = max(0.0, 1.0 - max3(path.beta) * path.rr_norm);
         if rng_next(&rng) < q {
             return;
         }

@@ -1,10 +1,11 @@
 // Splatting without float atomics (Debian's lavapipe has none): each pixel channel is a 64-bit
-// fixed-point counter (two u32, lo + carry into hi) at scale 2^SPLAT_SHIFT. Integer adds are
-// associative, so the result does not depend on scheduling: deterministic. Resolution 2⁻²⁴
-// (6·10⁻⁸ radiance), range 2³⁹ per pixel and pass; a contribution or sum beyond that is counted
-// in stats[S_OVERFLOW] and the host refuses the image, never a silent wrap.
+// fixed-point counter (two u32, lo + carry into hi) at scale globals.splat_scale. Integer adds
+// are associative, so the result does not depend on scheduling: deterministic. The scale is
+// 2^24 / L (L the scene's radiance scale as a power of two): resolution 2⁻²⁴ L, range 2³⁹ L per
+// pixel and pass, so a scene whose lights are 10⁻⁶ or 10⁶ as bright gives the image times that
+// factor; a contribution or sum beyond the range is counted in stats[S_OVERFLOW] and the host
+// refuses the image, never a silent wrap.
 
-const SPLAT_SCALE: f32 = 16777216.0; // 2^24
 const TWO32: f32 = 4294967296.0;
 
 const ACC_SPLAT: u32 = 0u;
@@ -21,7 +22,7 @@ fn fixed_add(acc: u32, base: u32, v: f32) {
     if !(v > 0.0) {
         return;
     }
-    let x = v * SPLAT_SCALE;
+    let x = v * globals.splat_scale;
     if !(x < 0.5 * TWO32 * TWO32) {
         atomicAdd(&stats[S_OVERFLOW], 1u);
         return;
@@ -73,7 +74,7 @@ fn take_fixed(acc: u32, slot: u32) -> vec3f {
         if hi >= 0x80000000u {
             atomicAdd(&stats[S_OVERFLOW], 1u);
         }
-        v[c] = f32(hi) * (TWO32 / SPLAT_SCALE) + f32(lo) / SPLAT_SCALE;
+        v[c] = f32(hi) * (TWO32 / globals.splat_scale) + f32(lo) / globals.splat_scale;
     }
     return v;
 }

@@ -116,7 +116,10 @@ struct Globals {
     strategy_depth: u32,
     // Layers the splat counters hold: the most passes one batch can carry.
     max_passes: u32,
-    pad1: u32,
+    // Fixed-point splat units per unit of radiance: 2^24 / (the scene's radiance scale, rounded
+    // to a power of two), so the splats' resolution and range are relative to the scene's
+    // brightness (src/render/wavefront.rs `splat_scale`).
+    splat_scale: f32,
 }
 
 // Per-batch parameters (uniform, dynamic offset: many batches in one submission).
@@ -154,7 +157,10 @@ struct SubpathState {
     rng: u32,
     // SUBPATH_* bits.
     flags: u32,
-    pad1: u32,
+    // 1 / max component of the throughput the subpath started with: Russian roulette compares
+    // the throughput relative to its start, so survival does not depend on the scene's scale or
+    // its lights' brightness (a light subpath starts at Le · A · π / pmf, not at 1).
+    rr_norm: f32,
 }
 
 // The subpath starts at an infinitely distant light: no 1/r² at its first segment (SmallVCM).

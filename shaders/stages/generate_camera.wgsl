@@ -13,6 +13,6 @@ fn generate_camera(@builtin(global_invocation_id) gid: vec3u) {
     var rng = 0u;
     let ray = camera_sample(slot, &rng);
     let pdf_w = camera_pdf_w(dot(ray.d, globals.cam_forward));
-    paths[i] = SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w), 0.0, rng, 0u, 0u);
+    paths[i] = SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w), 0.0, rng, 0u, 1.0);
     queue_in[i] = i;
 }

@@ -19,7 +19,7 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     let u_pos = rng_next2(&rng);
     let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));
     let e = sample_le(u_sel, u_pos, u_dir);
-    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0u);
+    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0);
     queue_in[i] = i;
     if !e.ok {
         paths[i] = path; // beta 0: shade_light ends it
@@ -35,6 +35,8 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     path.origin = offset_ray_origin(e.p, e.p_err, e.n, e.dir);
     path.dir = e.dir;
     path.beta = e.le * (e.cos_l / e.pdf_emit);
+    let b0 = max3(path.beta);
+    path.rr_norm = select(0.0, min(1.0 / b0, F32_MAX), b0 > 0.0);
     path.dvcm = mis(e.pdf_pos / e.pdf_emit);
     path.dvc = select(mis(e.cos_l / e.pdf_emit), 0.0, e.is_delta);
     path.flags = select(0u, SUBPATH_INFINITE, e.is_infinite);

@@ -96,7 +96,7 @@ pub struct Globals {
     pub max_light_vertices: u32,
     pub strategy_depth: u32,
     pub max_passes: u32,
-    pub pad1: u32,
+    pub splat_scale: f32,
 }
 
 #[repr(C)]
@@ -133,7 +133,7 @@ pub struct SubpathState {
     pub dvc: f32,
     pub rng: u32,
     pub flags: u32,
-    pub pad1: u32,
+    pub rr_norm: f32,
 }
 
 #[repr(C)]
@@ -303,13 +303,13 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
             [
                 cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, env_light,
                 env_width, env_height, light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
-                max_light_vertices, strategy_depth, max_passes, pad1
+                max_light_vertices, strategy_depth, max_passes, splat_scale
             ]
         ),
         layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, passes]),
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
-        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, pad1]),
+        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, rr_norm]),
         layout_of!(LightVertex, "LightVertex", [p, material, ng, length, ns, dvcm, wo, dvc, beta, p_err, tri, b1, b2, pad]),
         layout_of!(
             ConnectionRay,

@@ -19,6 +19,8 @@ pub struct SceneGpu {
     pub wide_nodes: u32,
     pub wide_depth: u32,
     pub wide_stack: u32,
+    /// The scene's brightest emitted radiance (see `splat_scale`).
+    pub radiance_scale: f32,
     /// Index of the environment light, and its map's size (0 × 0 without one).
     pub env_light: u32,
     pub env_size: (u32, u32),
@@ -219,6 +221,25 @@ impl SceneGpu {
             power.push(std::f64::consts::PI * (radius as f64).powi(2) * integral);
             lights.push(Light { kind: LIGHT_ENV, position: centre.into(), radius, ..Default::default() });
         }
+        // The radiance scale the image will have (the fixed-point splats' unit): the brightest
+        // emitter's radiance, or a punctual light's radiance-equivalent at the scene's size.
+        let max3 = |v: [f32; 3]| v[0].max(v[1]).max(v[2]);
+        let mut radiance_scale = 0f32;
+        for l in &lights {
+            let r = match l.kind {
+                LIGHT_AREA => max3(l.emission),
+                LIGHT_POINT | LIGHT_SPOT => max3(l.emission) / (std::f32::consts::PI * radius * radius),
+                LIGHT_DIRECTIONAL => max3(l.emission) / std::f32::consts::PI,
+                _ => 0.0,
+            };
+            if r.is_finite() {
+                radiance_scale = radiance_scale.max(r);
+            }
+        }
+        if let Some(env) = &environment {
+            radiance_scale = radiance_scale.max(env.texels.iter().map(|t| t.max_element()).filter(|v| v.is_finite()).fold(0.0, f32::max));
+        }
+        let radiance_scale = if radiance_scale > 0.0 && radiance_scale.is_finite() { radiance_scale } else { 1.0 };
         let (alias, pmf) = alias_table(&power);
         for (l, p) in lights.iter_mut().zip(&pmf) {
             l.pmf = *p;
@@ -312,6 +333,7 @@ impl SceneGpu {
             wide_nodes: wide.nodes.len() as u32,
             wide_depth: wide.depth,
             wide_stack: wide.stack_need,
+            radiance_scale,
             env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, buffers })
     }
 

@@ -326,6 +326,7 @@ impl Renderer {
             max_light_vertices: max_lv,
             max_passes: max_passes as u32,
             strategy_depth: strategy_depth.unwrap_or(u32::MAX),
+            splat_scale: splat_scale(scene.radiance_scale),
             ..Default::default()
         };
         let mut r = Renderer {
@@ -681,6 +682,14 @@ impl Renderer {
         self.queue.submit([enc.finish()]);
         self.samples = 0;
     }
+}
+
+/// Fixed-point splat units per unit of radiance: 2^24 / L with L the scene's radiance scale
+/// rounded to a power of two (exact scaling: a scene k times as bright splats the same integers
+/// when k is a power of two). Clamped where 2^(24 − e) stays a normal f32.
+pub fn splat_scale(radiance_scale: f32) -> f32 {
+    let e = radiance_scale.log2().round().clamp(-90.0, 90.0);
+    (24.0 - e).exp2()
 }
 
 #[derive(Clone, Copy)]

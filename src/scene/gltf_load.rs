@@ -2,7 +2,7 @@
 //! Every accessor range is checked before it is read, so malformed files give an error, not a panic.
 
 use super::{Camera, DirectionalLight, Material, MaterialKind, PointLight, Scene, SceneError, SpotLight, Triangle};
-use glam::{Mat3, Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
 use gltf::khr_lights_punctual::Kind as LightKind;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -71,14 +71,20 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     let mut camera_nodes: Vec<(usize, Camera)> = Vec::new();
     if let Some(gscene) = gscene {
         read_scene_extras(path, &gscene, &mut scene, &mut warnings)?;
-        let mut stack: Vec<(gltf::Node, Mat4)> = gscene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+        // World space is re-centred on the scene's bounds (composed in f64): radiance does not
+        // depend on where the scene is, but f32 precision does, so a scene kilometres from the
+        // origin keeps the precision of one at the origin.
+        let origin = scene_origin(&gscene);
+        let recentre = DMat4::from_translation(-origin);
+        let mut stack: Vec<(gltf::Node, DMat4)> = gscene.nodes().map(|n| (n, DMat4::IDENTITY)).collect();
         let mut guard = 0usize;
         while let Some((node, parent)) = stack.pop() {
             guard += 1;
             if guard > 10_000_000 {
                 return Err(err("node hierarchy has a cycle".into()));
             }
-            let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+            let world_d = parent * node_matrix(&node);
+            let world = (recentre * world_d).as_mat4();
             if !world.is_finite() {
                 return Err(err(format!("node {} has a non-finite transform", node.index())));
             }
@@ -157,7 +163,7 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
                 }
             }
             for child in node.children() {
-                stack.push((child, world));
+                stack.push((child, world_d));
             }
         }
     }
@@ -485,4 +491,50 @@ fn read_primitive(
         out.push(t);
     }
     Ok(dropped)
+}
+
+fn node_matrix(node: &gltf::Node) -> DMat4 {
+    DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(|v| v as f64)))
+}
+
+/// Centre of the world-space bounds of every mesh's POSITION accessor (its min/max, which glTF
+/// requires), with node transforms composed in f64, when it lies farther from the origin than
+/// the bounds' diagonal (only then does f32 lose precision to the offset); else 0, so scenes near
+/// the origin keep the coordinates their file gives.
+fn scene_origin(gscene: &gltf::Scene) -> DVec3 {
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    let mut stack: Vec<(gltf::Node, DMat4, usize)> = gscene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > 1000 {
+            continue; // a cycle: the main pass reports it
+        }
+        let world = parent * node_matrix(&node);
+        if let Some(mesh) = node.mesh() {
+            for prim in mesh.primitives() {
+                let b = prim.bounding_box();
+                for k in 0..8 {
+                    let c = DVec3::new(
+                        if k & 1 == 0 { b.min[0] } else { b.max[0] } as f64,
+                        if k & 2 == 0 { b.min[1] } else { b.max[1] } as f64,
+                        if k & 4 == 0 { b.min[2] } else { b.max[2] } as f64,
+                    );
+                    let w = world.transform_point3(c);
+                    if w.is_finite() {
+                        lo = lo.min(w);
+                        hi = hi.max(w);
+                    }
+                }
+            }
+        }
+        for child in node.children() {
+            stack.push((child, world, depth + 1));
+        }
+    }
+    let centre = 0.5 * (lo + hi);
+    if lo.cmple(hi).all() && centre.length() > (hi - lo).length() {
+        centre
+    } else {
+        DVec3::ZERO
+    }
 }
