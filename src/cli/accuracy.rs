@@ -2,7 +2,8 @@
 
 use super::{load_scene, SettingsArgs};
 use crate::converge::{converge, time_to_reach, Budget, Series};
-use crate::film::{plot, read_exr, write_atomic, write_image};
+use crate::film::{read_exr, write_atomic, write_image};
+use crate::plot;
 use crate::gpu::Gpu;
 use crate::metrics;
 use crate::render::{Integrator, MisHeuristic, RenderSettings, Renderer};

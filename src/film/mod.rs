@@ -1,12 +1,10 @@
 //! The film: per-pixel sums of the measurement (box filter), and images written from it.
 
 pub mod exr_io;
-mod font;
 mod output;
-pub mod plot;
 pub mod tev;
 
-pub use output::{read_exr, write_atomic, write_image, ImageFormat};
+pub use output::{read_exr, srgb_encode, write_atomic, write_image, ImageFormat};
 
 use crate::gpu::layout::FilmPixel;
 use glam::Vec3;
