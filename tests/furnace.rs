@@ -4,7 +4,7 @@
 
 mod common;
 
-use duality::render::RenderSettings;
+use duality::render::{Integrator, RenderSettings};
 use duality::scene::{mesh, Camera, Material, Triangle};
 use glam::Vec3;
 
@@ -17,18 +17,22 @@ fn furnace_scene(albedo: f32, le: f32) -> duality::scene::Scene {
 }
 
 fn run(rr: bool, max_depth: u32, expected: f64) {
+    run_with(Integrator::Pt, 0.5, rr, max_depth, 32, 64, expected)
+}
+
+fn run_with(integrator: Integrator, a: f32, rr: bool, max_depth: u32, size: u32, spp: u32, expected: f64) {
     let gpu = common::gpu();
-    let (a, le) = (0.5f32, 0.5f32);
+    let le = 1.0 - a;
     let scene = furnace_scene(a, le);
     let settings = RenderSettings {
-        width: 32,
-        height: 32,
+        width: size,
+        height: size,
+        integrator,
         max_depth,
         rr_depth: if rr { 2 } else { u32::MAX },
         seed: 11,
         ..Default::default()
     };
-    let spp = 64;
     let (film, stats) = common::render(&gpu, &scene, settings, spp);
     common::assert_finite(&film, &stats);
     // Per channel: a global z over all samples, then 8×8-pixel blocks with a Bonferroni-corrected
@@ -39,12 +43,12 @@ fn run(rr: bool, max_depth: u32, expected: f64) {
     for c in 0..3 {
         let (mean, sigma) = common::mean_and_sigma(&film, c, |_, _| true);
         let z = (mean - expected) / sigma;
-        assert!(z.abs() < 4.0, "channel {c}: mean {mean:.5}, expected {expected:.5}, z = {z:.2} (σ {sigma:.2e})");
+        assert!(z.abs() < 4.0, "{integrator}, channel {c}: mean {mean:.5}, expected {expected:.5}, z = {z:.2} (σ {sigma:.2e})");
         for by in 0..film.height / 8 {
             for bx in 0..film.width / 8 {
                 let (m, s) = common::mean_and_sigma(&film, c, |x, y| x / 8 == bx && y / 8 == by);
                 let z = (m - expected) / s;
-                assert!(z.abs() < z_block, "channel {c}, block ({bx}, {by}): mean {m:.5}, z = {z:.2} (bound {z_block:.2})");
+                assert!(z.abs() < z_block, "{integrator}, channel {c}, block ({bx}, {by}): mean {m:.5}, z = {z:.2} (bound {z_block:.2})");
             }
         }
     }
@@ -70,4 +74,16 @@ fn furnace_detects_truncation_bias() {
     let (film, _) = common::render(&gpu, &scene, s, 32);
     let mean: f64 = film.mean().iter().map(|p| p.x as f64).sum::<f64>() / film.sum.len() as f64;
     assert!((mean - 0.875).abs() < 0.01, "depth-2 furnace mean {mean}, expected 0.875");
+}
+
+/// A thousand bounces: albedo 0.99 without roulette (0.99¹⁰⁰⁰ ≈ 4·10⁻⁵ of the throughput is
+/// left at the cap) for PT and LT, and with roulette at a cap of 1000 for BDPT (every strategy
+/// of a path up to 1000 vertices): L = Le (1 − a^(D+1)) / (1 − a), no NaN/Inf, no bias.
+#[test]
+fn furnace_a_thousand_bounces_deep() {
+    let a = 0.99f64;
+    let capped = (1.0 - a) * (1.0 - a.powi(1001)) / (1.0 - a);
+    run_with(Integrator::Pt, a as f32, false, 1000, 16, 8, capped);
+    run_with(Integrator::Lt, a as f32, false, 1000, 16, 8, capped);
+    run_with(Integrator::Bdpt, 0.9, true, 1000, 16, 16, 1.0);
 }
