@@ -97,3 +97,29 @@ fn merge_refuses_what_does_not_belong_together() {
         assert!(!out.exists(), "a refused merge wrote {}", out.display());
     }
 }
+
+/// Every EXR carries its metadata: a reference (two halves, so no single sample range: merge
+/// refuses it) and per-strategy files as well as renders.
+#[test]
+fn references_and_strategy_files_carry_metadata() {
+    let d = dir("meta");
+    let reference = d.join("ref.exr");
+    let r = duality().args(["reference", SCENE, "-o", reference.to_str().unwrap(), "--width", "12", "--height", "8", "--spp", "4"]).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let strategies = d.join("strategies");
+    let out = d.join("img.exr");
+    let r = duality()
+        .args(["render", SCENE, "-o", out.to_str().unwrap(), "--width", "12", "--height", "8", "--spp", "2", "--integrator", "bdpt"])
+        .args(["--max-depth", "2", "--strategies", strategies.to_str().unwrap(), "--strategies-depth", "1"])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for (path, kind) in [(reference.clone(), "kind"), (strategies.join("s1_t2_weighted.exr"), "strategy")] {
+        let f = read_exr_file(&path).unwrap();
+        for key in ["spp", "samples", "seed", "integrator", "settings", "scene_hash", "adapter", "version", "render_seconds", kind] {
+            assert!(f.meta.contains_key(key), "{}: no duality:{key}", path.display());
+        }
+    }
+    let r = merge(&d.join("m.exr"), &[reference, out]);
+    assert_eq!(r.status.code(), Some(1), "a reference is not a share");
+}

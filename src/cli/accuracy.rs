@@ -2,7 +2,7 @@
 
 use super::{load_scene, SettingsArgs};
 use crate::converge::{converge, time_to_reach, Budget, Series};
-use crate::film::{read_exr, write_atomic, write_image};
+use crate::film::{read_exr, write_atomic};
 use crate::plot;
 use crate::gpu::Gpu;
 use crate::metrics;
@@ -64,7 +64,12 @@ pub fn reference(a: ReferenceArgs) -> Result<()> {
     let (ma, mb) = (fa.mean(), fb.mean());
     let image: Vec<_> = ma.iter().zip(&mb).map(|(x, y)| 0.5 * (*x + *y)).collect();
     let noise = metrics::two_half_rel_mse(&ma, &mb);
-    write_image(&a.output, settings.width, settings.height, &image, 0.0)?;
+    // Two independent halves (seeds s and s + 1), so no single sample range: `merge` refuses it.
+    let mut meta = super::shares::render_meta(&a.scene, &settings, fa.spp + fb.spp, seconds, &gpu.describe())?;
+    meta.insert("kind".into(), "reference".into());
+    meta.insert("samples".into(), format!("two halves of {} with seeds {} and {}", fa.spp, settings.seed, settings.seed.wrapping_add(1)));
+    meta.insert("rel_mse_estimate".into(), format!("{noise:.6e}"));
+    crate::film::exr_io::write_exr(&a.output, settings.width, settings.height, crate::film::exr_io::rgb_channels("", &image, ["R", "G", "B"]), &meta)?;
     let sidecar = serde_json::json!({
         "scene": a.scene.display().to_string(),
         "integrator": settings.integrator.to_string(),

@@ -1,7 +1,7 @@
 //! The `duality` command line: render, info, bench, reference, converge.
 
 mod accuracy;
-mod shares;
+pub mod shares;
 
 use crate::film::exr_io::rgb_channels;
 use crate::film::{write_image, ImageFormat};
@@ -371,9 +371,14 @@ fn render(a: RenderArgs) -> Result<()> {
             let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
             crate::film::exr_io::write_exr(dir, film.width, film.height, channels, &meta)?;
         } else {
+            let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
             for ((s, t), weighted, unweighted) in images {
-                write_image(&dir.join(format!("s{s}_t{t}_weighted.exr")), film.width, film.height, &weighted.mean(), 0.0)?;
-                write_image(&dir.join(format!("s{s}_t{t}_unweighted.exr")), film.width, film.height, &unweighted.mean(), 0.0)?;
+                for (kind, f) in [("weighted", weighted), ("unweighted", unweighted)] {
+                    let mut m = meta.clone();
+                    m.insert("strategy".into(), format!("s={s} t={t} {kind}"));
+                    let channels = rgb_channels("", &f.mean(), ["R", "G", "B"]);
+                    crate::film::exr_io::write_exr(&dir.join(format!("s{s}_t{t}_{kind}.exr")), film.width, film.height, channels, &m)?;
+                }
             }
         }
         eprintln!("strategy images (s + t − 2 ≤ {}) written to {}", a.strategies_depth, dir.display());

@@ -294,7 +294,7 @@ impl App {
             self.state.plot.push(r.render_seconds, estimate, against);
         }
         if save {
-            r.message = match save_image(&r.full) {
+            r.message = match save_image(&r.full, &self.scene, &r.gpu.describe(), r.render_seconds) {
                 Ok(m) => m,
                 Err(e) => format!("save failed: {e:#}"),
             };
@@ -371,13 +371,18 @@ fn ui_fonts() -> egui::FontDefinitions {
     fonts
 }
 
-fn save_image(h: &Halves) -> Result<String> {
+fn save_image(h: &Halves, scene: &Scene, adapter: &str, seconds: f64) -> Result<String> {
     let (a, b) = (h.renderers[0].film()?, h.renderers[1].film()?);
     let (wa, wb) = (a.spp as f32, b.spp as f32);
     let mean: Vec<Vec3> = a.mean().iter().zip(b.mean()).map(|(x, y)| (*x * wa + y * wb) / (wa + wb).max(1.0)).collect();
     let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0);
     let base = PathBuf::from(format!("duality-view-{stamp}"));
-    write_image(&base.with_extension("exr"), a.width, a.height, &mean, 0.0)?;
+    // The two halves use seeds s and s + 1: no single sample range (merge refuses the file).
+    let s = &h.renderers[0].settings;
+    let mut meta = crate::cli::shares::render_meta(&scene.path, s, a.spp + b.spp, seconds, adapter)?;
+    meta.insert("kind".into(), "viewer".into());
+    meta.insert("samples".into(), format!("two halves of {} and {} with seeds {} and {}", a.spp, b.spp, s.seed, s.seed.wrapping_add(1)));
+    crate::film::exr_io::write_exr(&base.with_extension("exr"), a.width, a.height, crate::film::exr_io::rgb_channels("", &mean, ["R", "G", "B"]), &meta)?;
     write_image(&base.with_extension("png"), a.width, a.height, &mean, 0.0)?;
     Ok(format!("saved {}.exr and .png ({} spp)", base.display(), a.spp + b.spp))
 }
