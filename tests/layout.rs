@@ -65,3 +65,25 @@ fn aov_stage_validates() {
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all()).validate(&module).unwrap_or_else(|e| panic!("aov ({normals}): {e:?}"));
     }
 }
+
+/// Constants this project keeps in both languages have the same value in each.
+#[test]
+fn shared_constants_match() {
+    use duality::gpu::layout;
+    let src = shader::compose(&["types", "bindings_scene", "normals_none", "environment_none", "textures_none", "math", "bvh", "traversal_count_none"]);
+    let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
+    let value = |name: &str| -> u64 {
+        let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).unwrap_or_else(|| panic!("WGSL has no const {name}"));
+        match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => v as u64,
+            naga::Expression::Literal(naga::Literal::AbstractInt(v)) => v as u64,
+            ref e => panic!("{name}: not a u32 literal: {e:?}"),
+        }
+    };
+    assert_eq!(value("STACK_SIZE"), duality::bvh::wide::STACK_SIZE as u64);
+    assert_eq!(value("EMPTY_SLOT"), duality::bvh::wide::EMPTY_SLOT as u64);
+    assert_eq!(value("WORKGROUP"), layout::WORKGROUP as u64);
+    for (name, v) in [("S_TRAVERSALS", layout::S_TRAVERSALS), ("S_NODE_VISITS", layout::S_NODE_VISITS), ("S_TRI_TESTS", layout::S_TRI_TESTS), ("S_COUNT", layout::S_COUNT)] {
+        assert_eq!(value(name), v as u64, "{name}");
+    }
+}

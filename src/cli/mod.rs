@@ -342,16 +342,18 @@ fn render(a: RenderArgs) -> Result<()> {
     if settings.sample_offset as u64 + film.spp as u64 > u32::MAX as u64 {
         bail!("--sample-offset {} + {} spp runs past the sample index range", settings.sample_offset, film.spp);
     }
+    // One header for every EXR this render writes (hashing the scene reads its files).
+    let wants_meta = format == ImageFormat::Exr || a.strategies.is_some();
+    let meta = if wants_meta { shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())? } else { Default::default() };
     match format {
         ImageFormat::Exr => {
-            let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
             let mut channels = rgb_channels("", &film.mean(), ["R", "G", "B"]);
             if let Some([albedo, normal, depth]) = r.aov_images()? {
                 for aov in &aovs {
                     channels.extend(match aov {
                         Aov::Albedo => rgb_channels("albedo", &albedo, ["R", "G", "B"]),
                         Aov::Normal => rgb_channels("normal", &normal, ["X", "Y", "Z"]),
-                        Aov::Depth => rgb_channels("depth", &depth, ["Z", "", ""]).into_iter().take(1).collect(),
+                        Aov::Depth => vec![crate::film::exr_io::Channel { name: "depth.Z".into(), data: depth.iter().map(|d| d.x).collect() }],
                     });
                 }
             }
@@ -368,10 +370,8 @@ fn render(a: RenderArgs) -> Result<()> {
                 channels.extend(rgb_channels(&format!("s{s}_t{t}_weighted"), &weighted.mean(), ["R", "G", "B"]));
                 channels.extend(rgb_channels(&format!("s{s}_t{t}_unweighted"), &unweighted.mean(), ["R", "G", "B"]));
             }
-            let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
             crate::film::exr_io::write_exr(dir, film.width, film.height, channels, &meta)?;
         } else {
-            let meta = shares::render_meta(&a.scene, &settings, film.spp, secs, &gpu.describe())?;
             for ((s, t), weighted, unweighted) in images {
                 for (kind, f) in [("weighted", weighted), ("unweighted", unweighted)] {
                     let mut m = meta.clone();
