@@ -4,7 +4,9 @@
 // 2^24 / L (L the scene's radiance scale as a power of two): resolution 2⁻²⁴ L, range 2³⁹ L per
 // pixel and pass, so a scene whose lights are 10⁻⁶ or 10⁶ as bright gives the image times that
 // factor; a contribution or sum beyond the range is counted in stats[S_OVERFLOW] and the host
-// refuses the image, never a silent wrap.
+// refuses the image, never a silent wrap. Rounding is stochastic (floor(x + u), E = x), so even
+// contributions far below the resolution (a wall lit at grazing 10⁻⁶ rad) average without bias;
+// u hashes the value, pixel and channel, so the image stays independent of scheduling.
 
 const TWO32: f32 = 4294967296.0;
 
@@ -28,7 +30,13 @@ fn fixed_add(acc: u32, base: u32, v: f32) {
         return;
     }
     let hi = floor(x / TWO32);
-    let lo = u32(min(round(x - hi * TWO32), TWO32 - 1.0));
+    // The dither hashes the value, pixel and channel, never the pass layer (base / 6 / W·H) the
+    // batch size decides: the same contribution rounds alike in any batch.
+    let key = ((base / 6u) % (globals.width * globals.height)) * 6u + base % 6u + acc * 0x9e3779b9u;
+    let u = f32(pcg_hash(bitcast<u32>(x) ^ pcg_hash(key)) >> 8u) * (1.0 / 16777216.0);
+    let f = x - hi * TWO32;
+    // Above 2^24 units f is an integer already (and f + u could round up).
+    let lo = u32(min(select(f, floor(f + u), f < 16777216.0), TWO32 - 1.0));
     let old = acc_add(acc, base, lo);
     var h = u32(hi);
     if old + lo < old {

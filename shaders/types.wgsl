@@ -239,6 +239,9 @@ const S_OVERFLOW: u32 = 6u;
 const S_TRAVERSALS: u32 = 8u;
 const S_NODE_VISITS: u32 = 9u;
 const S_TRI_TESTS: u32 = 10u;
+// The largest pixel sample (one path's, or one pass's splats), as f32 bits: for ≥ 0 floats the
+// u32 order is the float order, so atomicMax finds it. Fireflies show here before in the mean.
+const S_MAX_SAMPLE: u32 = 11u;
 const S_COUNT: u32 = 12u;
 
 const MISS: u32 = 0xffffffffu;

@@ -17,6 +17,7 @@ fn accumulate(@builtin(global_invocation_id) gid: vec3u) {
             atomicAdd(&stats[S_NONFINITE], 1u);
             continue;
         }
+        atomicMax(&stats[S_MAX_SAMPLE], bitcast<u32>(max(max(l.x, max(l.y, l.z)), 0.0)));
         var px = film[pixel];
         px.sum += vec4f(l, 1.0);
         px.sum_sq += vec4f(l * l, 1.0);

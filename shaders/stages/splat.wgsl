@@ -11,7 +11,9 @@ fn splat(@builtin(global_invocation_id) gid: vec3u) {
     }
     let images = 2u * strategy_image_count();
     for (var layer = 0u; layer < batch.passes; layer++) {
-        film[i] = add_sample(film[i], take_fixed(ACC_SPLAT, layer * n + i));
+        let v = take_fixed(ACC_SPLAT, layer * n + i);
+        atomicMax(&stats[S_MAX_SAMPLE], bitcast<u32>(max(v.x, max(v.y, v.z))));
+        film[i] = add_sample(film[i], v);
         for (var k = 0u; k < images; k++) {
             strategy_film[k * n + i] = add_sample(strategy_film[k * n + i], take_fixed(ACC_STRATEGY, strategy_slot(k, layer * n + i)));
         }

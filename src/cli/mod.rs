@@ -395,6 +395,7 @@ fn render(a: RenderArgs) -> Result<()> {
         si((stats.rays + stats.shadow_rays) as f64 / secs),
         gpu.info.name
     );
+    eprintln!("largest pixel sample {:.4e} = {:.1}× the image mean (fireflies)", stats.max_sample, film.firefly_ratio(stats.max_sample));
     if stats.nonfinite_samples > 0 {
         eprintln!("warning: {} non-finite samples were dropped", stats.nonfinite_samples);
     }

@@ -36,6 +36,14 @@ impl Film {
         self.sum.iter().map(|s| *s / n).collect()
     }
 
+    /// Firefly statistic: the largest pixel sample over the image's mean value (all pixels and
+    /// channels); 0 for a black image.
+    pub fn firefly_ratio(&self, max_sample: f32) -> f64 {
+        let n = (self.spp.max(1) as f64) * self.sum.len().max(1) as f64 * 3.0;
+        let mean = self.sum.iter().map(|s| s.x as f64 + s.y as f64 + s.z as f64).sum::<f64>() / n;
+        if mean > 0.0 { max_sample as f64 / mean } else { 0.0 }
+    }
+
     /// Unbiased sample variance of each pixel's samples (per channel).
     pub fn sample_variance(&self) -> Vec<Vec3> {
         let n = self.spp as f32;

@@ -273,6 +273,7 @@ pub const S_COUNT: usize = 12;
 pub const S_TRAVERSALS: usize = 8;
 pub const S_NODE_VISITS: usize = 9;
 pub const S_TRI_TESTS: usize = 10;
+pub const S_MAX_SAMPLE: usize = 11;
 pub const S_RAYS: usize = 0;
 pub const S_SHADOW: usize = 2;
 pub const S_NONFINITE: usize = 4;

@@ -147,4 +147,6 @@ pub struct Stats {
     pub traversals: u64,
     pub node_visits: u64,
     pub tri_tests: u64,
+    /// The largest pixel sample (max channel): fireflies, against the image's mean.
+    pub max_sample: f32,
 }

@@ -19,7 +19,7 @@ pub struct SceneGpu {
     pub wide_nodes: u32,
     pub wide_depth: u32,
     pub wide_stack: u32,
-    /// The scene's brightest emitted radiance (see `splat_scale`).
+    /// The radiance the scene's emitted power gives a white wall (see `splat_scale`).
     pub radiance_scale: f32,
     /// Index of the environment light, and its map's size (0 × 0 without one).
     pub env_light: u32,
@@ -221,24 +221,13 @@ impl SceneGpu {
             power.push(std::f64::consts::PI * (radius as f64).powi(2) * integral);
             lights.push(Light { kind: LIGHT_ENV, position: centre.into(), radius, ..Default::default() });
         }
-        // The radiance scale the image will have (the fixed-point splats' unit): the brightest
-        // emitter's radiance, or a punctual light's radiance-equivalent at the scene's size.
-        let max3 = |v: [f32; 3]| v[0].max(v[1]).max(v[2]);
-        let mut radiance_scale = 0f32;
-        for l in &lights {
-            let r = match l.kind {
-                LIGHT_AREA => max3(l.emission),
-                LIGHT_POINT | LIGHT_SPOT => max3(l.emission) / (std::f32::consts::PI * radius * radius),
-                LIGHT_DIRECTIONAL => max3(l.emission) / std::f32::consts::PI,
-                _ => 0.0,
-            };
-            if r.is_finite() {
-                radiance_scale = radiance_scale.max(r);
-            }
-        }
-        if let Some(env) = &environment {
-            radiance_scale = radiance_scale.max(env.texels.iter().map(|t| t.max_element()).filter(|v| v.is_finite()).fold(0.0, f32::max));
-        }
+        // The radiance scale the image will have (the fixed-point splats' unit): all emitted
+        // power spread over the bounding sphere, reflected by a white Lambertian surface,
+        // L = Φ / (π · 4πR²). From power, not the brightest emitter: a 10⁻⁸ m² light 10⁸ times
+        // as bright as a 1 m² one lights the scene alike and must splat at the same resolution.
+        // Uniform scale leaves it unchanged (Φ and R² both go as s²).
+        let total_power: f64 = power.iter().filter(|p| p.is_finite()).sum();
+        let radiance_scale = (total_power / (4.0 * std::f64::consts::PI * std::f64::consts::PI * (radius as f64).powi(2))) as f32;
         let radiance_scale = if radiance_scale > 0.0 && radiance_scale.is_finite() { radiance_scale } else { 1.0 };
         let (alias, pmf) = alias_table(&power);
         for (l, p) in lights.iter_mut().zip(&pmf) {

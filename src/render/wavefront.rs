@@ -617,6 +617,7 @@ impl Renderer {
             traversals: s[layout::S_TRAVERSALS] as u64,
             node_visits: s[layout::S_NODE_VISITS] as u64,
             tri_tests: s[layout::S_TRI_TESTS] as u64,
+            max_sample: f32::from_bits(s[layout::S_MAX_SAMPLE]),
         })
     }
 

@@ -110,6 +110,7 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
                             default_material
                         }
                     };
+                    check_precision(&prim, &mesh, recentre * world_d).map_err(err)?;
                     dropped += read_primitive(path, &prim, &buffers, world, mat, &mut scene.triangles)?;
                 }
             }
@@ -491,6 +492,40 @@ fn read_primitive(
         out.push(t);
     }
     Ok(dropped)
+}
+
+/// Fewest f32 steps (ulps of its largest coordinate) a mesh may span: below it, rounding its
+/// vertices to f32 moves them by more than 1/128 of its size, and the image would be wrong.
+pub const MIN_ULPS_ACROSS: f64 = 64.0;
+
+/// Where float32 runs out: a mesh so small for its distance from the scene's centre (after
+/// re-centring) that f32 cannot hold its shape, e.g. a 1 mm box 10 km from the rest of a scene.
+/// Checked in f64 on the accessor's bounds, before anything is rounded.
+fn check_precision(prim: &gltf::Primitive, mesh: &gltf::Mesh, world: DMat4) -> Result<(), String> {
+    let b = prim.bounding_box();
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for k in 0..8 {
+        let c = DVec3::new(
+            if k & 1 == 0 { b.min[0] } else { b.max[0] } as f64,
+            if k & 2 == 0 { b.min[1] } else { b.max[1] } as f64,
+            if k & 4 == 0 { b.min[2] } else { b.max[2] } as f64,
+        );
+        let w = world.transform_point3(c);
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    let size = (hi - lo).length();
+    let far = lo.abs().max(hi.abs()).max_element();
+    let ulp = far * f32::EPSILON as f64;
+    if size > 0.0 && size.is_finite() && size < MIN_ULPS_ACROSS * ulp {
+        let name = mesh.name().map(|n| format!("'{n}'")).unwrap_or_else(|| format!("{}", mesh.index()));
+        return Err(format!(
+            "mesh {name} (primitive {}) is {size:.3e} m across but {far:.3e} m from the scene's centre, where float32 positions are {ulp:.2e} m apart: \
+             its shape cannot be kept (it needs {MIN_ULPS_ACROSS} such steps across). Move it nearer the rest of the scene or render it in a scene of its own",
+            prim.index()
+        ));
+    }
+    Ok(())
 }
 
 fn node_matrix(node: &gltf::Node) -> DMat4 {

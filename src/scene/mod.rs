@@ -221,7 +221,7 @@ impl Scene {
     /// this radius (pbrt's and SmallVCM's scene sphere).
     pub fn bounding_sphere(&self) -> (Vec3, f32) {
         let (lo, hi) = self.bounds();
-        (0.5 * (lo + hi), (0.5 * (hi - lo).length()).max(1e-3) * 1.01)
+        (0.5 * (lo + hi), (0.5 * (hi - lo).length()).max(1e-18) * 1.01)
     }
 
     /// The light at infinity, if any: the environment map, else the constant background.

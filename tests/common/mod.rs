@@ -126,6 +126,7 @@ pub fn assert_same_estimate(a: &Estimate, b: &Estimate, block: u32, tests: f64, 
         }
         (m / n, v / (n * n))
     };
+    let level = a.mean.iter().map(|m| m.max_element() as f64).sum::<f64>() / a.mean.len().max(1) as f64;
     let mut worst = (0.0f64, String::new());
     for c in 0..3 {
         let mut cells = vec![(0, 0, a.width, a.height)];
@@ -137,7 +138,10 @@ pub fn assert_same_estimate(a: &Estimate, b: &Estimate, block: u32, tests: f64, 
         for (x, y, w, h) in cells {
             let (ma, va) = stats(a, x, y, w, h, c);
             let (mb, vb) = stats(b, x, y, w, h, c);
-            let sd = (va + vb).sqrt();
+            // Arithmetic floor: a block without variance (sky seen directly) is summed in f32 by
+            // one integrator and in fixed point (units of 2⁻²⁴ of the scene's radiance scale,
+            // about the image's level) by another: they may differ by a few units.
+            let sd = (va + vb).sqrt().max(1e-6 * ma.abs().max(mb.abs()).max(level));
             let z = if sd > 0.0 { (ma - mb) / sd } else if ma == mb { 0.0 } else { f64::INFINITY };
             if z.abs() > worst.0 {
                 worst = (z.abs(), format!("channel {c}, block at ({x}, {y}) {w}×{h}: {ma:.5} vs {mb:.5}, z = {z:.2}"));
