@@ -195,8 +195,16 @@ fn tiny_light_of_1e_8_square_metres() {
     }
 }
 
+/// The inward power of a 1 km dome is that of the 10⁻⁸ m² light: Φ = π L · 4πR², so
+/// L = Φ / (4π² R²) ≈ 2·10⁻⁸ W·m⁻²·sr⁻¹ (Φ = π · (17, 12, 4) · 0.13 · 0.105 m²).
+fn dome_radiance() -> Vec3 {
+    let phi = std::f32::consts::PI * Vec3::new(17.0, 12.0, 4.0) * 0.13 * 0.105;
+    phi / (4.0 * std::f32::consts::PI.powi(2) * 1e6)
+}
+
 /// A white floor with a red box on it under a uniform sky: either the environment at infinity,
-/// or a 1 km emissive dome (both faces) of the same radiance. Seen from above.
+/// or a 1 km emissive dome (both faces) of the same radiance, as powerful as the tiny light.
+/// Seen from above.
 fn sky_scene(dome: bool) -> Scene {
     let white = Material::lambertian("floor", Vec3::splat(0.6));
     let red = Material::lambertian("box", Vec3::new(0.6, 0.1, 0.1));
@@ -206,13 +214,13 @@ fn sky_scene(dome: bool) -> Scene {
     tris.extend(mesh::cuboid(Vec3::new(-0.15, 0.0, -0.15), Vec3::new(0.15, 0.3, 0.15), 1));
     let mut materials = vec![white, red];
     if dome {
-        materials.push(Material::lambertian("dome", Vec3::ZERO).emissive(Vec3::splat(0.8), true));
+        materials.push(Material::lambertian("dome", Vec3::ZERO).emissive(dome_radiance(), true));
         tris.extend(mesh::icosphere(Vec3::ZERO, 1e3, 2, 2).into_iter().map(|t| Triangle { n: None, ..t }));
     }
     let cam = Camera::look_at(Vec3::new(0.0, 1.5, 0.3), Vec3::new(0.0, 0.0, 0.0), Vec3::Y, 50f32.to_radians());
     let mut sc = mesh::scene("sky", tris, materials, vec![], Some(cam));
     sc.background = Vec3::ZERO;
-    sc.environment = (!dome).then(|| Environment::constant(Vec3::splat(0.8)));
+    sc.environment = (!dome).then(|| Environment::constant(dome_radiance()));
     sc
 }
 
