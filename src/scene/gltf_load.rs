@@ -520,7 +520,7 @@ fn check_precision(prim: &gltf::Primitive, mesh: &gltf::Mesh, world: DMat4) -> R
     if size > 0.0 && size.is_finite() && size < MIN_ULPS_ACROSS * ulp {
         let name = mesh.name().map(|n| format!("'{n}'")).unwrap_or_else(|| format!("{}", mesh.index()));
         return Err(format!(
-            "mesh {name} (primitive {}) is {size:.3e} m across but {far:.3e} m from the scene's centre, where float32 positions are {ulp:.2e} m apart: \
+            "mesh {name} (primitive {}) is {size:.3e} m across but {far:.3e} m from the origin of the (re-centred) world, where float32 positions are {ulp:.2e} m apart: \
              its shape cannot be kept (it needs {MIN_ULPS_ACROSS} such steps across). Move it nearer the rest of the scene or render it in a scene of its own",
             prim.index()
         ));
