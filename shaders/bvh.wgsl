@@ -177,7 +177,7 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
                 tests += 1u;
             }
             let h = intersect_triangle(r, best.t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
-            if h.x > 0.0 {
+            if h.x > 0.0 && alpha_present(i, h.y, h.z, o, d) {
                 best = Hit(h.x, i, h.y, h.z);
                 found = true;
                 if any_hit {

@@ -29,6 +29,11 @@ fn make_interaction(hit: Hit) -> Interaction {
         ns = -ns; // the shading normal lies in the geometric normal's hemisphere
     }
     let material = bitcast<u32>(tri_verts[3u * hit.tri].w);
+    // A mapped normal that turns below the geometric surface is not used (no light through it).
+    let nm = apply_normal_map(materials[material], hit.tri, hit.b1, hit.b2, ns, ng);
+    if dot(nm, ng) > 0.0 {
+        ns = nm;
+    }
     let light = bitcast<u32>(tri_verts[3u * hit.tri + 1u].w);
     return Interaction(p, p_err, ng, ns, material, light);
 }

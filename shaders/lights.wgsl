@@ -133,7 +133,7 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
         let r2 = dot(d, d);
         let cos_l = abs(dot(s.n, d)) / sqrt(r2);
         if r2 > 0.0 && cos_l > 0.0 && light.area > 0.0 {
-            s.li = area_le(light, s.n, -d) * emission_scale(materials[tri_material(light.tri)], light.tri, b.x, b.y);
+            s.li = area_le(light, s.n, -d) * emission_scale(materials[tri_material(light.tri)], light.tri, b.x, b.y) * light_coverage(light.tri, b.x, b.y);
             // Area measure → solid angle: dA = r² dω / |cos θ_l|.
             s.pdf = light.pmf * r2 / (cos_l * light.area);
             if !(s.pdf < F32_MAX) {
@@ -275,7 +275,7 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         e.n = n;
         e.dir = normalize(basis(n) * local);
         e.cos_l = dot(n, e.dir);
-        e.le = light.emission * emission_scale(materials[tri_material(light.tri)], light.tri, b.x, b.y);
+        e.le = light.emission * emission_scale(materials[tri_material(light.tri)], light.tri, b.x, b.y) * light_coverage(light.tri, b.x, b.y);
         e.pdf_pos = light.pmf / light.area;
         e.pdf_emit = e.pdf_pos * face_pdf * e.cos_l * INV_PI;
         e.ok = e.cos_l > 0.0 && e.pdf_emit > 0.0 && light.area > 0.0;

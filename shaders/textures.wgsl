@@ -1,16 +1,27 @@
-// Textures (baseColor, metallicRoughness, emissive) on TEXCOORD_0: RGBA8 texels in one buffer
+// Textures (baseColor, metallicRoughness, emissive, normal) on TEXCOORD_0 or _1 through
+// KHR_texture_transform (scene-semantics.md, real-world assets): RGBA8 texels in one buffer
 // (lavapipe has no binding arrays), glTF's wrap modes, bilinear unless the sampler says NEAREST,
 // sRGB decoded to linear before filtering (scene-semantics.md). uv (0, 0) is the image's
 // top-left corner; texel centres sit at (i + ½) / size.
 @group(0) @binding(10) var<storage, read> tex_info: array<TexInfo>;
 @group(0) @binding(11) var<storage, read> texels: array<u32>;
-// Two vec4 per triangle: (u0, v0, u1, v1), (u2, v2, –, –).
+// Two vec4 per triangle and uv set: (u0, v0, u1, v1), (u2, v2, –, –); set 1 (when a texture
+// reads it) follows all of set 0.
 @group(0) @binding(12) var<storage, read> tri_uvs: array<vec4f>;
+@group(0) @binding(13) var<storage, read> tex_refs: array<TexRef>;
 
-fn tri_uv(tri: u32, b1: f32, b2: f32) -> vec2f {
-    let a = tri_uvs[2u * tri];
-    let c = tri_uvs[2u * tri + 1u].xy;
+fn tri_uv(tri: u32, uv_set: u32, b1: f32, b2: f32) -> vec2f {
+    let k = 2u * (uv_set * globals.tri_count + tri);
+    let a = tri_uvs[k];
+    let c = tri_uvs[k + 1u].xy;
     return (1.0 - b1 - b2) * a.xy + b1 * a.zw + b2 * c;
+}
+
+// Texture reference `r` at a surface point.
+fn tex_lookup(r: u32, tri: u32, b1: f32, b2: f32) -> vec4f {
+    let t = tex_refs[r];
+    let uv = vec3f(tri_uv(tri, t.uv_set, b1, b2), 1.0);
+    return tex_sample(t.tex, vec2f(dot(t.row0, uv), dot(t.row1, uv)));
 }
 
 fn srgb_decode(c: vec3f) -> vec3f {
@@ -58,12 +69,11 @@ fn material_at(m_in: Material, tri: u32, b1: f32, b2: f32) -> Material {
     if m.base_tex == NO_TEXTURE && m.mr_tex == NO_TEXTURE {
         return m;
     }
-    let uv = tri_uv(tri, b1, b2);
     if m.base_tex != NO_TEXTURE {
-        m.base_color *= tex_sample(m.base_tex, uv).rgb;
+        m.base_color *= tex_lookup(m.base_tex, tri, b1, b2).rgb;
     }
     if m.mr_tex != NO_TEXTURE {
-        let mr = tex_sample(m.mr_tex, uv);
+        let mr = tex_lookup(m.mr_tex, tri, b1, b2);
         m.metallic *= mr.b;
         // α = roughness²: scale roughness (√α) by the G channel.
         let r = sqrt(m.alpha) * mr.g;
@@ -77,5 +87,13 @@ fn emission_scale(m: Material, tri: u32, b1: f32, b2: f32) -> vec3f {
     if m.emissive_tex == NO_TEXTURE {
         return vec3f(1.0);
     }
-    return tex_sample(m.emissive_tex, tri_uv(tri, b1, b2)).rgb;
+    return tex_lookup(m.emissive_tex, tri, b1, b2).rgb;
+}
+
+// alpha = baseColorFactor.a × the base colour texture's (filtered) alpha.
+fn material_alpha(m: Material, tri: u32, b1: f32, b2: f32) -> f32 {
+    if m.base_tex == NO_TEXTURE {
+        return m.base_alpha;
+    }
+    return m.base_alpha * tex_lookup(m.base_tex, tri, b1, b2).a;
 }

@@ -6,3 +6,7 @@ fn material_at(m: Material, tri: u32, b1: f32, b2: f32) -> Material {
 fn emission_scale(m: Material, tri: u32, b1: f32, b2: f32) -> vec3f {
     return vec3f(1.0);
 }
+
+fn material_alpha(m: Material, tri: u32, b1: f32, b2: f32) -> f32 {
+    return m.base_alpha;
+}

@@ -29,13 +29,32 @@ struct Material {
     ior: f32,
     // dielectric f90 = specularFactor.
     spec_f90: f32,
-    // Texture indices (NO_TEXTURE for none): baseColor, metallicRoughness, emissive.
+    // Texture reference indices (NO_TEXTURE for none): baseColor, metallicRoughness, emissive,
+    // normal (with its scale).
     base_tex: u32,
     mr_tex: u32,
     emissive_tex: u32,
+    normal_tex: u32,
+    normal_scale: f32,
+    // ALPHA_OPAQUE, ALPHA_MASK (with alpha_cutoff) or ALPHA_BLEND; base_alpha = baseColorFactor.a.
+    alpha_mode: u32,
+    alpha_cutoff: f32,
+    base_alpha: f32,
     pad0: u32,
     pad1: u32,
-    pad2: u32,
+}
+
+const ALPHA_OPAQUE: u32 = 0u;
+const ALPHA_MASK: u32 = 1u;
+const ALPHA_BLEND: u32 = 2u;
+
+// A material's use of a texture: uv' = (dot(row0, (u, v, 1)), dot(row1, (u, v, 1))) on
+// TEXCOORD_uv_set (KHR_texture_transform), then texture `tex`.
+struct TexRef {
+    row0: vec3f,
+    tex: u32,
+    row1: vec3f,
+    uv_set: u32,
 }
 
 const NO_TEXTURE: u32 = 0xffffffffu;

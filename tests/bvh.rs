@@ -79,7 +79,7 @@ fn gpu_traversal_matches_cpu_reference() {
     let mut rng = Pcg64::seed_from_u64(2);
     let tris = random_mesh(&mut rng, 5000);
     // The GPU scene takes scene triangles; the test bypasses the loader (which would drop degenerates).
-    let scene_tris: Vec<Triangle> = tris.iter().map(|p| Triangle { p: *p, n: None, uv: None, material: 0 }).collect();
+    let scene_tris: Vec<Triangle> = tris.iter().map(|p| Triangle { p: *p, ..Default::default() }).collect();
     let scene = mesh::scene("random", scene_tris, vec![Material::lambertian("grey", Vec3::splat(0.5))], vec![], None);
     let sg = SceneGpu::new(&gpu, &scene).unwrap();
     let rays = random_rays(&mut rng, 20000);
@@ -186,7 +186,7 @@ fn gpu_traversal_with_deep_stacks_matches_cpu() {
             [a, b, a.lerp(b, 0.5) + v(&mut rng, 0.3)]
         })
         .collect();
-    let scene_tris: Vec<Triangle> = tris.iter().map(|p| Triangle { p: *p, n: None, uv: None, material: 0 }).collect();
+    let scene_tris: Vec<Triangle> = tris.iter().map(|p| Triangle { p: *p, ..Default::default() }).collect();
     let scene = mesh::scene("overlap", scene_tris, vec![Material::lambertian("grey", Vec3::splat(0.5))], vec![], None);
     let sg = SceneGpu::new(&gpu, &scene).unwrap();
     assert!(sg.wide_stack > 8, "the test should need more stack than the register part (needs {})", sg.wide_stack);

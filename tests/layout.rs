@@ -5,7 +5,7 @@ use duality::gpu::{layout::shared_layouts, shader};
 #[test]
 fn rust_structs_match_naga_layout() {
     let src = shader::compose(&[
-        "types", "bindings_scene", "normals_none", "environment_none", "textures", "math", "bvh", "traversal_count_none", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe", "lights", "tests/light_probe", "display",
+        "types", "bindings_scene", "normals_none", "environment_none", "textures", "alpha_none", "math", "bvh", "traversal_count_none", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe", "lights", "tests/light_probe", "display",
     ]);
     let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
     let mut layouter = naga::proc::Layouter::default();
@@ -32,12 +32,14 @@ fn rust_structs_match_naga_layout() {
 fn every_stage_validates() {
     let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate"];
     let bidir = ["generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "generate_camera", "shade_camera", "splat"];
-    for (normals, environment, textures) in [("normals", "environment", "textures"), ("normals_none", "environment_none", "textures_none")] {
+    for (normals, environment, textures, normal_map, alpha) in
+        [("normals", "environment", "textures", "normal_map", "alpha"), ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none")]
+    {
         for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
             for stage in stages {
                 let path = format!("stages/{stage}");
                 let mut mods = vec![
-                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, "passes", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
+                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
                     "interaction", "lights", "microfacet", "bsdf",
                 ];
                 if bindings == "bindings_bdpt" {
@@ -57,9 +59,11 @@ fn every_stage_validates() {
 /// The first-hit stage composes and validates for either feature variant.
 #[test]
 fn aov_stage_validates() {
-    for (normals, environment, textures) in [("normals", "environment", "textures"), ("normals_none", "environment_none", "textures_none")] {
+    for (normals, environment, textures, normal_map, alpha) in
+        [("normals", "environment", "textures", "normal_map", "alpha"), ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none")]
+    {
         let src = shader::compose(&[
-            "types", "bindings_scene", "bindings_aov", normals, environment, textures, "passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov",
+            "types", "bindings_scene", "bindings_aov", normals, environment, textures, normal_map, alpha, "passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov",
         ]);
         let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("aov: {}", e.emit_to_string(&src)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all()).validate(&module).unwrap_or_else(|e| panic!("aov ({normals}): {e:?}"));
@@ -70,7 +74,7 @@ fn aov_stage_validates() {
 #[test]
 fn shared_constants_match() {
     use duality::gpu::layout;
-    let src = shader::compose(&["types", "bindings_scene", "normals_none", "environment_none", "textures_none", "math", "bvh", "traversal_count_none"]);
+    let src = shader::compose(&["types", "bindings_scene", "normals_none", "environment_none", "textures_none", "alpha_none", "math", "bvh", "traversal_count_none"]);
     let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
     let value = |name: &str| -> u64 {
         let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).unwrap_or_else(|| panic!("WGSL has no const {name}"));

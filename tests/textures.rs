@@ -15,13 +15,13 @@ fn scene(nearest: bool) -> duality::scene::Scene {
     let texels = TEXELS.iter().map(|c| c[0] | c[1] << 8 | c[2] << 16 | 255 << 24).collect();
     let tex = Texture { width: 2, height: 2, texels, wrap_s: Wrap::Clamp, wrap_t: Wrap::Clamp, nearest, srgb: true };
     let mut m = Material::lambertian("screen", Vec3::ZERO).emissive(Vec3::ONE, false);
-    m.emissive_texture = Some(0);
+    m.emissive_texture = Some(duality::scene::TexRef::plain(0));
     // The quad at z = 0 facing +z; uv (0,0) at the top-left (x −1, y +1) as the camera sees it.
     let (tl, tr, br, bl) = (Vec3::new(-1.0, 1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(-1.0, -1.0, 0.0));
     let uv = |p: Vec3| Vec2::new((p.x + 1.0) / 2.0, (1.0 - p.y) / 2.0);
     let tris = vec![
-        Triangle { p: [bl, br, tr], n: None, uv: Some([uv(bl), uv(br), uv(tr)]), material: 0 },
-        Triangle { p: [bl, tr, tl], n: None, uv: Some([uv(bl), uv(tr), uv(tl)]), material: 0 },
+        Triangle { p: [bl, br, tr], uv: Some([uv(bl), uv(br), uv(tr)]), ..Default::default() },
+        Triangle { p: [bl, tr, tl], uv: Some([uv(bl), uv(tr), uv(tl)]), ..Default::default() },
     ];
     // yfov such that the quad exactly fills a square image from z = 2.
     let cam = Camera::look_at(Vec3::new(0.0, 0.0, 2.0), Vec3::ZERO, Vec3::Y, 2.0 * (0.5f32).atan());

@@ -17,12 +17,33 @@ pub struct Material {
     pub alpha: f32,
     pub ior: f32,
     pub spec_f90: f32,
+    /// Indices into the texture references (`TexRef`), NO_TEXTURE for none.
     pub base_tex: u32,
     pub mr_tex: u32,
     pub emissive_tex: u32,
+    pub normal_tex: u32,
+    pub normal_scale: f32,
+    /// ALPHA_OPAQUE, ALPHA_MASK or ALPHA_BLEND; MASK's cutoff; baseColorFactor.a.
+    pub alpha_mode: u32,
+    pub alpha_cutoff: f32,
+    pub base_alpha: f32,
     pub pad0: u32,
     pub pad1: u32,
-    pub pad2: u32,
+}
+
+pub const ALPHA_OPAQUE: u32 = 0;
+pub const ALPHA_MASK: u32 = 1;
+pub const ALPHA_BLEND: u32 = 2;
+
+/// A material's use of a texture: uv' = (row0 · (u, v, 1), row1 · (u, v, 1)) on TEXCOORD_uv_set
+/// (KHR_texture_transform), then texture `tex`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct TexRef {
+    pub row0: [f32; 3],
+    pub tex: u32,
+    pub row1: [f32; 3],
+    pub uv_set: u32,
 }
 
 pub const NO_TEXTURE: u32 = u32::MAX;
@@ -292,9 +313,10 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
     vec![
         layout_of!(Bvh4Node, "Bvh4Node", [lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, child, count]),
         layout_of!(Material, "Material", [
-                base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, base_tex, mr_tex, emissive_tex, pad0,
-                pad1, pad2
+                base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, base_tex, mr_tex, emissive_tex,
+                normal_tex, normal_scale, alpha_mode, alpha_cutoff, base_alpha, pad0, pad1
             ]),
+        layout_of!(TexRef, "TexRef", [row0, tex, row1, uv_set]),
         layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad, cos_outer, spot_scale, pad1, pad2]),
         layout_of!(AliasEntry, "AliasEntry", [q, alias_index]),
         layout_of!(TexInfo, "TexInfo", [offset, width, height, flags]),

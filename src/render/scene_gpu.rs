@@ -4,7 +4,7 @@ use crate::bvh::{self, Bvh};
 use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_ENV, LIGHT_POINT, LIGHT_SPOT, NO_LIGHT};
 use crate::gpu::Gpu;
 use crate::sampling::alias_table;
-use crate::scene::{Features, Scene};
+use crate::scene::{AlphaMode, Features, Scene};
 use anyhow::{bail, Result};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
@@ -82,11 +82,47 @@ pub fn gpu_material(m: &crate::scene::Material) -> layout::Material {
         alpha: m.roughness * m.roughness,
         ior: m.ior,
         spec_f90: m.specular,
-        base_tex: m.base_color_texture.unwrap_or(layout::NO_TEXTURE),
-        mr_tex: m.metallic_roughness_texture.unwrap_or(layout::NO_TEXTURE),
-        emissive_tex: m.emissive_texture.unwrap_or(layout::NO_TEXTURE),
+        base_tex: layout::NO_TEXTURE,
+        mr_tex: layout::NO_TEXTURE,
+        emissive_tex: layout::NO_TEXTURE,
+        normal_tex: layout::NO_TEXTURE,
+        normal_scale: m.normal_scale,
+        alpha_mode: match m.alpha_mode {
+            AlphaMode::Opaque => layout::ALPHA_OPAQUE,
+            AlphaMode::Mask(_) => layout::ALPHA_MASK,
+            AlphaMode::Blend => layout::ALPHA_BLEND,
+        },
+        alpha_cutoff: if let AlphaMode::Mask(c) = m.alpha_mode { c } else { 0.0 },
+        base_alpha: m.base_alpha,
         ..Default::default()
     }
+}
+
+/// Every material's GPU record with its texture references appended to `refs` (a scene
+/// without textures keeps NO_TEXTURE everywhere).
+pub fn gpu_materials(scene: &Scene, textured: bool) -> (Vec<layout::Material>, Vec<layout::TexRef>) {
+    let mut refs = Vec::new();
+    let mut slot = |r: Option<crate::scene::TexRef>| -> u32 {
+        match r {
+            Some(r) if textured => {
+                refs.push(layout::TexRef { row0: r.transform[0], tex: r.texture, row1: r.transform[1], uv_set: r.uv_set });
+                refs.len() as u32 - 1
+            }
+            _ => layout::NO_TEXTURE,
+        }
+    };
+    let materials = scene
+        .materials
+        .iter()
+        .map(|m| layout::Material {
+            base_tex: slot(m.base_color_texture),
+            mr_tex: slot(m.metallic_roughness_texture),
+            emissive_tex: slot(m.emissive_texture),
+            normal_tex: slot(m.normal_texture),
+            ..gpu_material(m)
+        })
+        .collect();
+    (materials, refs)
 }
 
 impl SceneGpu {
@@ -114,6 +150,9 @@ impl SceneGpu {
                 environment: true,
                 textures: true,
                 thin_lens: true,
+                normal_maps: true,
+                alpha: true,
+                uv1: true,
             };
         }
         let tris: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.p).collect();
@@ -153,7 +192,7 @@ impl SceneGpu {
             light_of_tri[i] = lights.len() as u32;
             let faces = if m.double_sided { 2.0 } else { 1.0 };
             // An emissive texture enters the selection power by its mean (selection only).
-            let tex = m.emissive_texture.map(|k| scene.textures[k as usize].mean_rgb()).unwrap_or(Vec3::ONE);
+            let tex = m.emissive_texture.map(|k| scene.textures[k.texture as usize].mean_rgb()).unwrap_or(Vec3::ONE);
             power.push(std::f64::consts::PI * area as f64 * faces * (m.emission * tex).element_sum() as f64 / 3.0);
             lights.push(Light {
                 kind: LIGHT_AREA,
@@ -242,7 +281,7 @@ impl SceneGpu {
                 verts.push([tri[k].x, tri[k].y, tri[k].z, w[k]]);
             }
         }
-        let materials: Vec<layout::Material> = scene.materials.iter().map(gpu_material).collect();
+        let (materials, tex_refs) = gpu_materials(scene, features.textures);
         let none = wgpu::BufferUsages::empty();
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
@@ -287,17 +326,30 @@ impl SceneGpu {
                     max_binding >> 20
                 );
             }
-            let uvs: Vec<[f32; 4]> = bvh
-                .order
-                .iter()
-                .flat_map(|&src| {
-                    let uv = scene.triangles[src as usize].uv.unwrap_or([glam::Vec2::ZERO; 3]);
+            // Set 0 for every triangle, then (only if a texture reads it) set 1.
+            let set = |k: usize| {
+                bvh.order.iter().flat_map(move |&src| {
+                    let t = &scene.triangles[src as usize];
+                    let uv = if k == 0 { t.uv } else { t.uv1 }.unwrap_or([glam::Vec2::ZERO; 3]);
                     [[uv[0].x, uv[0].y, uv[1].x, uv[1].y], [uv[2].x, uv[2].y, 0.0, 0.0]]
                 })
-                .collect();
+            };
+            let mut uvs: Vec<[f32; 4]> = set(0).collect();
+            if features.uv1 {
+                uvs.extend(set(1));
+            }
             buffers.push((10, storage_buffer(device, "texture info", &info, none)));
             buffers.push((11, storage_buffer(device, "texels", &texels, none)));
             buffers.push((12, storage_buffer(device, "texture coordinates", &uvs, none)));
+            buffers.push((13, storage_buffer(device, "texture references", &tex_refs, none)));
+            if features.normal_maps {
+                let tangents: Vec<[f32; 4]> = bvh
+                    .order
+                    .iter()
+                    .flat_map(|&src| scene.triangles[src as usize].tangent.unwrap_or([glam::Vec4::new(1.0, 0.0, 0.0, 1.0); 3]).map(|t| t.to_array()))
+                    .collect();
+                buffers.push((14, storage_buffer(device, "tangents", &tangents, none)));
+            }
         }
         if let Some((texels, ea, epmf)) = &env_data {
             buffers.push((7, storage_buffer(device, "environment texels", texels, none)));
@@ -332,6 +384,8 @@ impl SceneGpu {
             if self.features.shading_normals { "normals" } else { "normals_none" },
             if self.features.environment { "environment" } else { "environment_none" },
             if self.features.textures { "textures" } else { "textures_none" },
+            if self.features.normal_maps { "normal_map" } else { "normal_map_none" },
+            if self.features.alpha { "alpha" } else { "alpha_none" },
         ]
     }
 

@@ -1,4 +1,4 @@
-use super::{MaterialKind, Scene};
+use super::{AlphaMode, MaterialKind, Scene};
 use std::fmt;
 
 /// What a scene needs simulated, computed once per scene; pipelines are built from it so that a
@@ -20,6 +20,12 @@ pub struct Features {
     pub environment: bool,
     pub thin_lens: bool,
     pub textures: bool,
+    /// Tangent-space normal maps (with tangents on their triangles).
+    pub normal_maps: bool,
+    /// Alpha MASK or BLEND: cut-out and stochastic surfaces, tested in traversal.
+    pub alpha: bool,
+    /// A texture reads TEXCOORD_1.
+    pub uv1: bool,
 }
 
 impl Features {
@@ -38,6 +44,12 @@ impl Features {
             environment: scene.environment.is_some() || scene.background.max_element() > 0.0,
             thin_lens: scene.cameras.iter().any(|c| !c.is_pinhole()),
             textures: !scene.textures.is_empty(),
+            normal_maps: !scene.textures.is_empty() && scene.triangles.iter().any(|t| t.tangent.is_some() && scene.materials[t.material as usize].normal_texture.is_some()),
+            alpha: scene.materials.iter().any(|m| m.alpha_mode != AlphaMode::Opaque),
+            uv1: !scene.textures.is_empty()
+                && scene.materials.iter().any(|m| {
+                    [m.base_color_texture, m.metallic_roughness_texture, m.emissive_texture, m.normal_texture].iter().flatten().any(|r| r.uv_set == 1)
+                }),
         }
     }
 
@@ -68,6 +80,9 @@ impl fmt::Display for Features {
         push(self.environment, "light:environment");
         push(self.thin_lens, "camera:thin-lens");
         push(self.textures, "textures");
+        push(self.normal_maps, "normal-maps");
+        push(self.alpha, "alpha");
+        push(self.uv1, "texcoord-1");
         write!(f, "{}", if on.is_empty() { "none".to_string() } else { on.join(" ") })
     }
 }

@@ -1,8 +1,9 @@
 //! glTF 2.0 → [`Scene`], as `shared/scene-semantics.md` reads it.
 //! Every accessor range is checked before it is read, so malformed files give an error, not a panic.
 
-use super::{Camera, DirectionalLight, Material, MaterialKind, PointLight, Scene, SceneError, SpotLight, Triangle};
-use glam::{DMat4, DVec3, Mat3, Mat4, Vec3};
+use super::accessor;
+use super::{AlphaMode, Camera, DirectionalLight, Material, MaterialKind, PointLight, Scene, SceneError, SpotLight, TexRef, Triangle};
+use glam::{DMat4, DVec3, Mat3, Mat4, Vec2, Vec3, Vec4};
 use gltf::khr_lights_punctual::Kind as LightKind;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -21,7 +22,7 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     if !path.exists() {
         return Err(err("no such file".into()));
     }
-    let gltf = gltf::Gltf::open(path).map_err(|e| err(format!("cannot read glTF: {e}")))?;
+    let gltf = open_gltf(path).map_err(|e| err(format!("cannot read glTF: {e}")))?;
     let base = path.parent().unwrap_or(Path::new("."));
     for b in gltf.document.buffers() {
         if let gltf::buffer::Source::Uri(uri) = b.source() {
@@ -111,7 +112,8 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
                         }
                     };
                     check_precision(&prim, &mesh, recentre * world_d).map_err(err)?;
-                    dropped += read_primitive(path, &prim, &buffers, world, mat, &mut scene.triangles)?;
+                    let normal_map_set = scene.materials.get(mat as usize).and_then(|m| m.normal_texture).map(|t| t.uv_set);
+                    dropped += read_primitive(path, &prim, &buffers, world, mat, normal_map_set, &mut scene.triangles)?;
                 }
             }
             if let Some(cam) = node.camera() {
@@ -171,9 +173,6 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     // First camera node in the order of glTF's `nodes` array.
     camera_nodes.sort_by_key(|(i, _)| *i);
     scene.cameras = camera_nodes.into_iter().map(|(_, c)| c).collect();
-    if doc.extensions_used().any(|e| e == "KHR_texture_transform") {
-        warnings.add("KHR_texture_transform (ignored)");
-    }
     if doc.animations().next().is_some() {
         warnings.add("animations (rendered in the static pose)");
     }
@@ -191,6 +190,19 @@ fn load_inner(path: &Path) -> Result<Scene, SceneError> {
     scene.warnings = warnings.finish();
     scene.apply_no_light_rule();
     Ok(scene)
+}
+
+/// Extensions the `gltf` crate's validation does not know but this loader implements.
+const IMPLEMENTED_REQUIRED: &[&str] = &["KHR_mesh_quantization"];
+
+/// The file, validated, with KHR_mesh_quantization accepted in `extensionsRequired` (this
+/// loader decodes quantized attributes itself, src/scene/accessor.rs).
+fn open_gltf(path: &Path) -> Result<gltf::Gltf, gltf::Error> {
+    let bytes = std::fs::read(path).map_err(gltf::Error::Io)?;
+    let g = gltf::Gltf::from_slice_without_validation(&bytes)?;
+    let mut json = g.document.into_json();
+    json.extensions_required.retain(|e| !IMPLEMENTED_REQUIRED.contains(&e.as_str()));
+    Ok(gltf::Gltf { document: gltf::Document::from_json(json)?, blob: g.blob })
 }
 
 /// Warnings counted per feature, so a large scene prints each once.
@@ -213,16 +225,41 @@ struct TextureTable {
 }
 
 impl TextureTable {
-    fn add(&mut self, info: &gltf::texture::Info, srgb: bool, w: &mut Warnings, what: &str) -> Option<u32> {
-        if info.tex_coord() != 0 {
-            w.add(&format!("{what} uses TEXCOORD_{} (TEXCOORD_0 used)", info.tex_coord()));
-        }
-        let key = (info.texture().index(), srgb);
+    /// The texture's slot, with its uv set and KHR_texture_transform (whose own texCoord
+    /// overrides the reference's).
+    fn add(&mut self, info: &gltf::texture::Info, srgb: bool, w: &mut Warnings, what: &str) -> Option<TexRef> {
+        let (offset, rotation, scale, set) = match info.texture_transform() {
+            Some(t) => (t.offset(), t.rotation(), t.scale(), t.tex_coord()),
+            None => ([0.0; 2], 0.0, [1.0; 2], None),
+        };
+        self.reference(info.texture().index(), set.unwrap_or(info.tex_coord()), offset, rotation, scale, srgb, w, what)
+    }
+
+    /// A normal texture's reference: its transform is in the extension map (`extensions`).
+    fn add_normal(&mut self, n: &gltf::material::NormalTexture, w: &mut Warnings) -> Option<TexRef> {
+        let t = n.extensions().and_then(|e| e.get("KHR_texture_transform"));
+        let f2 = |k: &str, d: [f32; 2]| -> [f32; 2] {
+            t.and_then(|t| t.get(k)).and_then(|v| v.as_array()).filter(|a| a.len() == 2).map(|a| [a[0].as_f64().unwrap_or(d[0] as f64) as f32, a[1].as_f64().unwrap_or(d[1] as f64) as f32]).unwrap_or(d)
+        };
+        let rotation = t.and_then(|t| t.get("rotation")).and_then(|v| v.as_f64()).unwrap_or(0.0) as f32;
+        let set = t.and_then(|t| t.get("texCoord")).and_then(|v| v.as_u64()).map(|v| v as u32).unwrap_or(n.tex_coord());
+        self.reference(n.texture().index(), set, f2("offset", [0.0; 2]), rotation, f2("scale", [1.0; 2]), false, w, "normalTexture")
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn reference(&mut self, texture: usize, set: u32, offset: [f32; 2], rotation: f32, scale: [f32; 2], srgb: bool, w: &mut Warnings, what: &str) -> Option<TexRef> {
+        let set = if set > 1 {
+            w.add(&format!("{what} uses TEXCOORD_{set} (only TEXCOORD_0 and _1 are read; TEXCOORD_0 used)"));
+            0
+        } else {
+            set
+        };
+        let key = (texture, srgb);
         let i = self.refs.iter().position(|k| *k == key).unwrap_or_else(|| {
             self.refs.push(key);
             self.refs.len() - 1
         });
-        Some(i as u32)
+        Some(TexRef::transformed(i as u32, set, offset, rotation, scale))
     }
 
     fn load(&self, path: &Path, doc: &gltf::Document, base: &Path, buffers: &[gltf::buffer::Data]) -> Result<Vec<super::Texture>, SceneError> {
@@ -291,17 +328,16 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
             let metallic_roughness_texture =
                 pbr.metallic_roughness_texture().and_then(|i| textures.add(&i, false, w, "metallicRoughnessTexture"));
             let emissive_texture = m.emissive_texture().and_then(|i| textures.add(&i, true, w, "emissiveTexture"));
-            for (tex, what) in [
-                (m.normal_texture().is_some(), "normalTexture"),
-                (m.occlusion_texture().is_some(), "occlusionTexture (ignored by a path tracer)"),
-            ] {
-                if tex {
-                    unsupported.push(what);
-                }
+            let normal_texture = m.normal_texture().and_then(|n| textures.add_normal(&n, w));
+            let normal_scale = m.normal_texture().map(|n| n.scale()).unwrap_or(1.0);
+            if m.occlusion_texture().is_some() {
+                w.add("occlusionTexture (ignored: light transport computes occlusion)");
             }
-            if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
-                unsupported.push("alphaMode (rendered opaque)");
-            }
+            let alpha_mode = match m.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+                gltf::material::AlphaMode::Mask => AlphaMode::Mask(m.alpha_cutoff().unwrap_or(0.5)),
+                gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+            };
             for u in unsupported {
                 w.add(&format!("{u} in material '{name}' (not yet supported)"));
             }
@@ -323,6 +359,10 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
                 base_color_texture,
                 metallic_roughness_texture,
                 emissive_texture,
+                normal_texture,
+                normal_scale,
+                alpha_mode,
+                base_alpha: bc[3].clamp(0.0, 1.0),
             }
         })
         .collect()
@@ -384,74 +424,41 @@ fn read_lens(path: &Path, cam: &gltf::Camera, c: &mut Camera) -> Result<(), Scen
     Ok(())
 }
 
-/// Bytes of one accessor element, checked against its view and buffer.
-fn check_accessor(path: &Path, a: &gltf::Accessor, buffers: &[gltf::buffer::Data], what: &str) -> Result<(), SceneError> {
-    let err = |m: String| SceneError::invalid(path, format!("accessor {} ({what}): {m}", a.index()));
-    if a.sparse().is_some() {
-        return Err(err("sparse accessors are not supported".into()));
-    }
-    let Some(view) = a.view() else { return Err(err("has no buffer view".into())) };
-    let buf = view.buffer();
-    let data_len = buffers.get(buf.index()).map(|d| d.len()).ok_or_else(|| err("buffer missing".into()))?;
-    if view.offset() + view.length() > data_len {
-        return Err(err(format!(
-            "buffer view {} (offset {} + length {}) overruns buffer {} of {} bytes",
-            view.index(),
-            view.offset(),
-            view.length(),
-            buf.index(),
-            data_len
-        )));
-    }
-    let elem = a.size();
-    let stride = view.stride().unwrap_or(elem);
-    if a.count() > 0 {
-        let need = a.offset() + stride * (a.count() - 1) + elem;
-        if need > view.length() {
-            return Err(err(format!("{} elements need {need} bytes, buffer view {} has {}", a.count(), view.index(), view.length())));
-        }
-    }
-    Ok(())
-}
-
 /// Appends the primitive's triangles in world space; returns how many degenerate ones it dropped.
+/// `normal_map_set`: the uv set of the material's normal map, whose tangents the triangles then
+/// carry (the file's TANGENT, else MikkTSpace from positions, normals and that set).
+#[allow(clippy::too_many_arguments)]
 fn read_primitive(
     path: &Path,
     prim: &gltf::Primitive,
     buffers: &[gltf::buffer::Data],
     world: Mat4,
     material: u32,
+    normal_map_set: Option<u32>,
     out: &mut Vec<Triangle>,
 ) -> Result<usize, SceneError> {
     let err = |m: String| SceneError::invalid(path, m);
     let pos_acc = prim.get(&gltf::Semantic::Positions).ok_or_else(|| err("primitive without POSITION".into()))?;
-    check_accessor(path, &pos_acc, buffers, "POSITION")?;
-    if let Some(a) = prim.get(&gltf::Semantic::Normals) {
-        check_accessor(path, &a, buffers, "NORMAL")?;
-    }
-    if let Some(a) = prim.get(&gltf::Semantic::TexCoords(0)) {
-        check_accessor(path, &a, buffers, "TEXCOORD_0")?;
-    }
-    if let Some(a) = prim.indices() {
-        check_accessor(path, &a, buffers, "indices")?;
-    }
-    let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-    let positions: Vec<Vec3> =
-        reader.read_positions().ok_or_else(|| err("cannot read POSITION".into()))?.map(Vec3::from).collect();
-    let normals: Option<Vec<Vec3>> = reader.read_normals().map(|n| n.map(Vec3::from).collect());
-    if let Some(n) = &normals {
-        if n.len() != positions.len() {
-            return Err(err(format!("NORMAL has {} elements, POSITION {}", n.len(), positions.len())));
+    let positions: Vec<Vec3> = accessor::read_vec::<3>(path, &pos_acc, buffers, "POSITION")?.into_iter().map(Vec3::from).collect();
+    let attribute = |sem: gltf::Semantic, what: &str| -> Result<Option<Vec<Vec<f32>>>, SceneError> {
+        let Some(a) = prim.get(&sem) else { return Ok(None) };
+        let (v, n) = accessor::read(path, &a, buffers, what)?;
+        if v.len() / n.max(1) != positions.len() {
+            return Err(err(format!("{what} has {} elements, POSITION {}", v.len() / n.max(1), positions.len())));
         }
-    }
-    let uvs: Option<Vec<glam::Vec2>> = reader.read_tex_coords(0).map(|t| t.into_f32().map(glam::Vec2::from).collect());
-    if let Some(u) = &uvs {
-        if u.len() != positions.len() {
-            return Err(err(format!("TEXCOORD_0 has {} elements, POSITION {}", u.len(), positions.len())));
-        }
-    }
-    let indices: Vec<u32> = match reader.read_indices() {
-        Some(i) => i.into_u32().collect(),
+        Ok(Some(v.chunks_exact(n).map(|c| c.iter().map(|&x| x as f32).collect()).collect()))
+    };
+    let vec3 = |v: &[f32]| Vec3::new(v[0], v.get(1).copied().unwrap_or(0.0), v.get(2).copied().unwrap_or(0.0));
+    let normals: Option<Vec<Vec3>> = attribute(gltf::Semantic::Normals, "NORMAL")?.map(|v| v.iter().map(|c| vec3(c)).collect());
+    let uv_set = |k: u32| -> Result<Option<Vec<Vec2>>, SceneError> {
+        Ok(attribute(gltf::Semantic::TexCoords(k), &format!("TEXCOORD_{k}"))?.map(|v| v.iter().map(|c| Vec2::new(c[0], c.get(1).copied().unwrap_or(0.0))).collect()))
+    };
+    let uvs = uv_set(0)?;
+    let uvs1 = uv_set(1)?;
+    let file_tangents: Option<Vec<Vec4>> = attribute(gltf::Semantic::Tangents, "TANGENT")?
+        .map(|v| v.iter().map(|c| Vec4::new(c[0], c[1], c[2], if c.get(3).copied().unwrap_or(1.0) < 0.0 { -1.0 } else { 1.0 })).collect());
+    let indices: Vec<u32> = match prim.indices() {
+        Some(a) => accessor::read_indices(path, &a, buffers)?,
         None => (0..positions.len() as u32).collect(),
     };
     if let Some(&bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
@@ -464,18 +471,40 @@ fn read_primitive(
     if indices.len() % 3 != 0 {
         return Err(err(format!("{} indices is not a multiple of 3", indices.len())));
     }
+    // Tangents in the primitive's own space, per corner (MikkTSpace's are per face corner).
+    let corner_tangents: Option<Vec<Vec4>> = match normal_map_set {
+        None => None,
+        Some(_) if file_tangents.is_some() => file_tangents.as_ref().map(|t| indices.iter().map(|&i| t[i as usize]).collect()),
+        Some(set) => {
+            let uv = if set == 1 { uvs1.as_ref() } else { uvs.as_ref() };
+            match (normals.as_ref(), uv) {
+                (Some(n), Some(uv)) => Some(super::tangents::mikktspace(&positions, n, uv, &indices)),
+                _ => None, // no normals or no uv: the normal map has no frame and is not applied
+            }
+        }
+    };
     let flip = world.determinant() < 0.0;
     let normal_matrix = Mat3::from_mat4(world).inverse().transpose();
+    let tangent_matrix = Mat3::from_mat4(world);
     let mut dropped = 0;
-    for tri in indices.chunks_exact(3) {
-        let mut idx = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+    for (f, tri) in indices.chunks_exact(3).enumerate() {
+        let mut corner = [0usize, 1, 2];
         if flip {
-            idx.swap(1, 2); // glTF: a negative determinant reverses the winding
+            corner.swap(1, 2); // glTF: a negative determinant reverses the winding
         }
+        let idx = corner.map(|c| tri[c] as usize);
         let p = idx.map(|i| world.transform_point3(positions[i]));
         let n = normals.as_ref().map(|n| idx.map(|i| (normal_matrix * n[i]).normalize_or_zero()));
         let uv = uvs.as_ref().map(|u| idx.map(|i| u[i]));
-        let t = Triangle { p, n, uv, material };
+        let uv1 = uvs1.as_ref().map(|u| idx.map(|i| u[i]));
+        // A mirrored instance mirrors the bitangent too: b = w · n × t stays consistent because
+        // n and t both transform, and the determinant's sign flips the cross product.
+        let w_sign = if flip { -1.0 } else { 1.0 };
+        let tangent = corner_tangents.as_ref().map(|t| corner.map(|c| {
+            let v = t[3 * f + c];
+            (tangent_matrix * v.truncate()).normalize_or_zero().extend(v.w * w_sign)
+        }));
+        let t = Triangle { p, n, uv, material, uv1, tangent };
         let a = t.area();
         if !(a > 0.0 && a.is_finite()) || !p.iter().all(|q| q.is_finite()) {
             dropped += 1;
@@ -502,7 +531,7 @@ pub const MIN_ULPS_ACROSS: f64 = 64.0;
 /// re-centring) that f32 cannot hold its shape, e.g. a 1 mm box 10 km from the rest of a scene.
 /// Checked in f64 on the accessor's bounds, before anything is rounded.
 fn check_precision(prim: &gltf::Primitive, mesh: &gltf::Mesh, world: DMat4) -> Result<(), String> {
-    let b = prim.bounding_box();
+    let b = position_bounds(prim);
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for k in 0..8 {
         let c = DVec3::new(
@@ -528,6 +557,26 @@ fn check_precision(prim: &gltf::Primitive, mesh: &gltf::Mesh, world: DMat4) -> R
     Ok(())
 }
 
+/// POSITION's min/max (glTF requires them), decoded like its values: a normalized integer
+/// accessor (KHR_mesh_quantization) stores them in its component type.
+fn position_bounds(prim: &gltf::Primitive) -> gltf::mesh::BoundingBox {
+    let mut b = prim.bounding_box();
+    if let Some(a) = prim.get(&gltf::Semantic::Positions).filter(|a| a.normalized()) {
+        use gltf::accessor::DataType::*;
+        let k = match a.data_type() {
+            I8 => 127.0,
+            U8 => 255.0,
+            I16 => 32767.0,
+            U16 => 65535.0,
+            _ => 1.0,
+        };
+        let signed = matches!(a.data_type(), I8 | I16);
+        b.min = b.min.map(|v| if signed { (v / k).max(-1.0) } else { v / k });
+        b.max = b.max.map(|v| if signed { (v / k).max(-1.0) } else { v / k });
+    }
+    b
+}
+
 fn node_matrix(node: &gltf::Node) -> DMat4 {
     DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(|v| v as f64)))
 }
@@ -547,7 +596,7 @@ fn scene_origin(gscene: &gltf::Scene) -> DVec3 {
         let world = parent * node_matrix(&node);
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
-                let b = prim.bounding_box();
+                let b = position_bounds(&prim);
                 for k in 0..8 {
                     let c = DVec3::new(
                         if k & 1 == 0 { b.min[0] } else { b.max[0] } as f64,

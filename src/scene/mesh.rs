@@ -41,7 +41,7 @@ pub fn icosphere(centre: Vec3, radius: f32, subdivisions: u32, material: u32) ->
     let world: Vec<Vec3> = verts.iter().map(|v| centre + *v * radius).collect();
     faces
         .iter()
-        .map(|f| Triangle { p: f.map(|i| world[i]), n: Some(f.map(|i| verts[i])), uv: None, material })
+        .map(|f| Triangle { p: f.map(|i| world[i]), n: Some(f.map(|i| verts[i])), material, ..Default::default() })
         .collect()
 }
 
@@ -55,7 +55,7 @@ pub fn cuboid(lo: Vec3, hi: Vec3, material: u32) -> Vec<Triangle> {
 
 /// Two triangles a-b-c, a-c-d (normal by the right-hand rule).
 pub fn quad(a: Vec3, b: Vec3, c: Vec3, d: Vec3, material: u32) -> [Triangle; 2] {
-    [Triangle { p: [a, b, c], n: None, uv: None, material }, Triangle { p: [a, c, d], n: None, uv: None, material }]
+    [Triangle { p: [a, b, c], material, ..Default::default() }, Triangle { p: [a, c, d], material, ..Default::default() }]
 }
 
 /// A scene from parts, with the same no-light rule as a loaded file.

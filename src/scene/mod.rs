@@ -3,7 +3,9 @@
 
 mod camera;
 mod features;
+mod accessor;
 mod gltf_load;
+pub mod tangents;
 pub mod mesh;
 pub mod texture;
 
@@ -12,7 +14,8 @@ pub use features::Features;
 pub use gltf_load::load_gltf;
 pub use texture::Texture;
 
-use glam::{Vec2, Vec3};
+
+use glam::{Vec2, Vec3, Vec4};
 use std::path::PathBuf;
 
 /// Errors while reading a scene; each names the file and the problem.
@@ -63,10 +66,60 @@ pub struct Material {
     pub specular_color: Vec3,
     /// Beer–Lambert σ per channel inside a solid dielectric (`KHR_materials_volume`).
     pub sigma: Vec3,
-    /// Indices into `Scene::textures` (TEXCOORD_0).
-    pub base_color_texture: Option<u32>,
-    pub metallic_roughness_texture: Option<u32>,
-    pub emissive_texture: Option<u32>,
+    /// Texture references: which texture, which uv set, which `KHR_texture_transform`.
+    pub base_color_texture: Option<TexRef>,
+    pub metallic_roughness_texture: Option<TexRef>,
+    pub emissive_texture: Option<TexRef>,
+    /// Tangent-space normal map and its `scale`.
+    pub normal_texture: Option<TexRef>,
+    pub normal_scale: f32,
+    /// `alphaMode` with `baseColorFactor`.a (× the base colour texture's alpha).
+    pub alpha_mode: AlphaMode,
+    pub base_alpha: f32,
+}
+
+/// glTF `alphaMode` (scene-semantics.md, "What real-world assets carry").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AlphaMode {
+    Opaque,
+    /// Absent where alpha < cutoff, for every ray.
+    Mask(f32),
+    /// Met with probability alpha (stochastic coverage).
+    Blend,
+}
+
+/// A material's use of a texture: the texture, the `TEXCOORD_n` set, and the
+/// `KHR_texture_transform` as a 2×3 matrix on (u, v, 1): T · R · S, as the extension defines.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexRef {
+    pub texture: u32,
+    pub uv_set: u32,
+    pub transform: [[f32; 3]; 2],
+}
+
+impl TexRef {
+    pub const IDENTITY: [[f32; 3]; 2] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+
+    /// Texture `texture` on TEXCOORD_0, untransformed.
+    pub fn plain(texture: u32) -> TexRef {
+        TexRef { texture, uv_set: 0, transform: Self::IDENTITY }
+    }
+
+    /// KHR_texture_transform: uv' = T(offset) · R(rotation) · S(scale) · uv, with
+    /// R = [[cos, sin], [−sin, cos]] (the extension's matrix, rotating the image clockwise).
+    pub fn transformed(texture: u32, uv_set: u32, offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> TexRef {
+        let (s, c) = rotation.sin_cos();
+        TexRef {
+            texture,
+            uv_set,
+            transform: [[c * scale[0], s * scale[1], offset[0]], [-s * scale[0], c * scale[1], offset[1]]],
+        }
+    }
+
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let m = self.transform;
+        Vec2::new(m[0][0] * uv.x + m[0][1] * uv.y + m[0][2], m[1][0] * uv.x + m[1][1] * uv.y + m[1][2])
+    }
 }
 
 impl Material {
@@ -86,6 +139,10 @@ impl Material {
             base_color_texture: None,
             metallic_roughness_texture: None,
             emissive_texture: None,
+            normal_texture: None,
+            normal_scale: 1.0,
+            alpha_mode: AlphaMode::Opaque,
+            base_alpha: 1.0,
         }
     }
 
@@ -167,6 +224,11 @@ pub struct Triangle {
     /// Texture coordinates (`TEXCOORD_0`), uv (0, 0) the image's top-left corner.
     pub uv: Option<[Vec2; 3]>,
     pub material: u32,
+    /// `TEXCOORD_1`.
+    pub uv1: Option<[Vec2; 3]>,
+    /// Tangents (xyz, w = the bitangent's sign), world space: the file's `TANGENT` or
+    /// MikkTSpace's, present where the material has a normal map.
+    pub tangent: Option<[Vec4; 3]>,
 }
 
 impl Triangle {
