@@ -49,7 +49,8 @@ fn shading_correction(wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
 
 fn is_delta_bsdf(m: Material) -> bool {
     if m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN {
-        return m.alpha < DELTA_ALPHA;
+        // A transmission mix has the metal/dielectric part's diffuse base: never all delta.
+        return m.alpha < DELTA_ALPHA && !is_transmission_mix(m);
     }
     return m.kind == MAT_PBR && m.alpha < DELTA_ALPHA && m.metallic >= 1.0;
 }
@@ -318,7 +319,7 @@ fn sides_ok(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, lo: vec3f, li: vec3f) 
     return !transmit_g || m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN;
 }
 
-fn bsdf_eval(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
+fn bsdf_eval_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
     let frame = shading_frame(wo, ng, ns);
     let lo = wo * frame; // transpose(frame) · wo
     let li = wi * frame;
@@ -345,7 +346,7 @@ fn bsdf_eval(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance
     return select(vec3f(0.0), f, is_finite3(f));
 }
 
-fn bsdf_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
+fn bsdf_pdf_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     let frame = shading_frame(wo, ng, ns);
     let lo = wo * frame;
     let li = wi * frame;
@@ -369,7 +370,7 @@ fn bsdf_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     return select(0.0, p, p < F32_MAX);
 }
 
-fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importance: bool) -> BsdfSample {
+fn bsdf_sample_1(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importance: bool) -> BsdfSample {
     let frame = shading_frame(wo, ng, ns);
     let lo = wo * frame;
     if !(lo.z > 0.0) {
@@ -398,6 +399,71 @@ fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importanc
         s.weight *= shading_correction(wo, s.wi, ng, ns);
     }
     if !is_finite3(s.weight) || !(s.pdf > 0.0) {
+        return no_sample();
+    }
+    return s;
+}
+
+// ---- glTF's transmission mix (KHR_materials_transmission, factor t < 1) ----
+// glTF: mix(dielectric(mix(diffuse, transmission, t)), metal, metallic) = W_g · glass +
+// (1 − W_g) · metal/dielectric with W_g = t (1 − metallic) and that part's metallic
+// m' = metallic / (1 − W_g) (the host stores W_g in `transmission` and m' in `metallic`).
+// Sampling picks a part by its weight; a non-delta sample is weighted by the whole BSDF
+// (one-sample MIS over the parts), a delta one keeps its weight at W times its probability.
+
+fn is_transmission_mix(m: Material) -> bool {
+    return HAS_PBR && (m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN) && m.transmission < 1.0;
+}
+
+fn mix_part(m: Material, glass: bool) -> Material {
+    var p = m;
+    if glass {
+        p.transmission = 1.0;
+    } else {
+        p.kind = MAT_PBR;
+    }
+    return p;
+}
+
+fn bsdf_eval(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
+    if !is_transmission_mix(m) {
+        return bsdf_eval_1(m, wo, wi, ng, ns, importance);
+    }
+    return m.transmission * bsdf_eval_1(mix_part(m, true), wo, wi, ng, ns, importance)
+        + (1.0 - m.transmission) * bsdf_eval_1(mix_part(m, false), wo, wi, ng, ns, importance);
+}
+
+fn bsdf_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
+    if !is_transmission_mix(m) {
+        return bsdf_pdf_1(m, wo, wi, ng, ns);
+    }
+    return m.transmission * bsdf_pdf_1(mix_part(m, true), wo, wi, ng, ns)
+        + (1.0 - m.transmission) * bsdf_pdf_1(mix_part(m, false), wo, wi, ng, ns);
+}
+
+fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importance: bool) -> BsdfSample {
+    if !is_transmission_mix(m) {
+        return bsdf_sample_1(m, wo, ng, ns, u, importance);
+    }
+    let w = m.transmission;
+    let glass = u.x < w;
+    let ux = select((u.x - w) / max(1.0 - w, 1e-30), u.x / max(w, 1e-30), glass);
+    var s = bsdf_sample_1(mix_part(m, glass), wo, ng, ns, vec3f(min(ux, 0.99999994), u.yz), importance);
+    if !s.ok {
+        return no_sample();
+    }
+    if s.delta {
+        s.pdf *= select(1.0 - w, w, glass);
+        return s;
+    }
+    let f = bsdf_eval(m, wo, s.wi, ng, ns, importance);
+    let pdf = bsdf_pdf(m, wo, s.wi, ng, ns);
+    if !(pdf > 0.0) {
+        return no_sample();
+    }
+    s.weight = f / pdf;
+    s.pdf = pdf;
+    if !is_finite3(s.weight) {
         return no_sample();
     }
     return s;

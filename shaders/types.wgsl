@@ -40,7 +40,8 @@ struct Material {
     alpha_mode: u32,
     alpha_cutoff: f32,
     base_alpha: f32,
-    pad0: u32,
+    // Weight of the glass in glTF's transmission mix (1: all glass; see bsdf.wgsl).
+    transmission: f32,
     pad1: u32,
 }
 

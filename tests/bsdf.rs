@@ -46,7 +46,16 @@ fn cases() -> Vec<Case> {
         mats.push((format!("glass r{r} outside"), Material::glass("g", 1.5, r, false), Vec3::Z));
         mats.push((format!("glass r{r} inside"), Material::glass("g", 1.5, r, false), -Vec3::Z));
         mats.push((format!("thin r{r}"), Material::glass("t", 1.5, r, true), Vec3::Z));
+        // glTF's transmission mix: glass with weight t (1 − metallic), metal/dielectric else.
+        let mix = Material { transmission: 0.5, base_color: Vec3::new(0.8, 0.6, 0.4), ..Material::glass("mix", 1.5, r, false) };
+        mats.push((format!("transmission 0.5 r{r}"), mix.clone(), Vec3::Z));
+        mats.push((format!("transmission 0.5 r{r} inside"), mix, -Vec3::Z));
+        mats.push((format!("thin transmission 0.7 metallic 0.4 r{r}"), Material { transmission: 0.7, metallic: 0.4, ..Material::glass("mix", 1.5, r, true) }, Vec3::Z));
     }
+    // (Base 0.5 as "plastic r0": with a smooth specular layer glTF's fresnel_mix weighs the
+    // diffuse base by 1 − F(v·h), not 1 − F(v·n), so a bright base exceeds albedo 1 at grazing
+    // angles, mix or not: 0.8 gives 1.18 at 80°.)
+    mats.push(("smooth transmission 0.5".into(), Material { transmission: 0.5, base_color: Vec3::splat(0.5), ..Material::glass("mix", 1.5, 0.0, false) }, Vec3::Z));
     let mut out = Vec::new();
     for (name, m, n) in mats {
         for theta in [10.0, 45.0, 80.0] {

@@ -258,3 +258,27 @@ fn cut_outs_are_absent_for_every_ray() {
     let (b, _) = common::mean_and_sigma(&half, 1, |_, _| true);
     assert!((b / a - 0.5).abs() < 0.05, "half the emitter: {b:.4} of {a:.4}");
 }
+
+#[test]
+fn transmission_factor_below_one_is_gltfs_mix() {
+    // A rough cube of transmissionFactor 0.5 (and one with metallic 0.3) in the Cornell box:
+    // PT = LT = BDPT (the mix is non-delta, so light tracing sees it).
+    let mut s = common::cornell_box();
+    let k = s.materials.len() as u32;
+    s.materials.push(Material { transmission: 0.5, roughness: 0.4, base_color: Vec3::new(0.9, 0.8, 0.6), ..Material::glass("mix", 1.5, 0.4, false) });
+    s.materials.push(Material { transmission: 0.8, metallic: 0.3, roughness: 0.5, ..Material::glass("thin mix", 1.5, 0.5, true) });
+    s.triangles.extend(mesh::cuboid(Vec3::new(-0.2, 0.0, -0.1), Vec3::new(0.0, 0.2, 0.1), k));
+    s.triangles.extend(mesh::cuboid(Vec3::new(0.05, 0.0, 0.0), Vec3::new(0.2, 0.3, 0.15), k + 1));
+    assert!(s.features().pbr, "the mix needs the metal/dielectric code");
+    let gpu = common::gpu();
+    let run = |i, spp| {
+        let st = RenderSettings { width: 24, height: 24, integrator: i, max_depth: 6, seed: 8, ..Default::default() };
+        let (f, stats) = common::render(&gpu, &s, st, spp);
+        common::assert_finite(&f, &stats);
+        f
+    };
+    let pt = run(Integrator::Pt, 512);
+    for (i, spp) in [(Integrator::Lt, 512), (Integrator::Bdpt, 256)] {
+        common::assert_same_measurement(&pt, &run(i, spp), 4, 2.0 * 3.0 * 37.0, &format!("transmission mix: {i} against pt"));
+    }
+}

@@ -27,7 +27,8 @@ pub struct Material {
     pub alpha_mode: u32,
     pub alpha_cutoff: f32,
     pub base_alpha: f32,
-    pub pad0: u32,
+    /// Glass weight W_g = t (1 − metallic) of glTF's transmission mix (1: all glass).
+    pub transmission: f32,
     pub pad1: u32,
 }
 
@@ -314,7 +315,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(Bvh4Node, "Bvh4Node", [lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, child, count]),
         layout_of!(Material, "Material", [
                 base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, base_tex, mr_tex, emissive_tex,
-                normal_tex, normal_scale, alpha_mode, alpha_cutoff, base_alpha, pad0, pad1
+                normal_tex, normal_scale, alpha_mode, alpha_cutoff, base_alpha, transmission, pad1
             ]),
         layout_of!(TexRef, "TexRef", [row0, tex, row1, uv_set]),
         layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad, cos_outer, spot_scale, pad1, pad2]),

@@ -4,7 +4,7 @@ use crate::bvh::{self, Bvh};
 use crate::gpu::layout::{self, AliasEntry, Globals, Light, LIGHT_AREA, LIGHT_DIRECTIONAL, LIGHT_ENV, LIGHT_POINT, LIGHT_SPOT, NO_LIGHT};
 use crate::gpu::Gpu;
 use crate::sampling::alias_table;
-use crate::scene::{AlphaMode, Features, Scene};
+use crate::scene::{AlphaMode, Features, MaterialKind, Scene};
 use anyhow::{bail, Result};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
@@ -71,13 +71,23 @@ pub(crate) fn storage_buffer<T: bytemuck::Pod + Default>(device: &wgpu::Device, 
 /// The GPU record of a material: glTF's parameters turned into what the BSDFs use.
 pub fn gpu_material(m: &crate::scene::Material) -> layout::Material {
     let r0 = ((m.ior - 1.0) / (m.ior + 1.0)).powi(2);
+    // glTF's transmission mix (shaders/bsdf.wgsl): glass weight W_g = t (1 − metallic), the
+    // metal/dielectric part's metallic m / (1 − W_g).
+    let glass = matches!(m.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric);
+    let (w_glass, metallic) = if glass {
+        let w = (m.transmission * (1.0 - m.metallic)).clamp(0.0, 1.0);
+        (w, if w < 1.0 { (m.metallic / (1.0 - w)).min(1.0) } else { 0.0 })
+    } else {
+        (1.0, m.metallic)
+    };
     layout::Material {
         base_color: m.base_color.into(),
         kind: m.kind as u32,
         emission: m.emission.into(),
         double_sided: m.double_sided as u32,
         spec_f0: ((r0 * m.specular_color).min(Vec3::ONE) * m.specular).into(),
-        metallic: m.metallic,
+        metallic,
+        transmission: w_glass,
         sigma: m.sigma.into(),
         alpha: m.roughness * m.roughness,
         ior: m.ior,

@@ -32,7 +32,9 @@ impl Features {
     pub fn of(scene: &Scene) -> Features {
         Features {
             lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
-            pbr: scene.materials.iter().any(|m| m.kind == MaterialKind::Pbr),
+            pbr: scene.materials.iter().any(|m| {
+                m.kind == MaterialKind::Pbr || (matches!(m.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric) && m.transmission * (1.0 - m.metallic) < 1.0)
+            }),
             dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric),
             thin_dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::ThinDielectric),
             absorption: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric && m.sigma.max_element() > 0.0),

@@ -296,16 +296,11 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
             let ior = m.ior().unwrap_or(1.5);
             let mut unsupported = Vec::new();
             let mut sigma = Vec3::ZERO;
+            let transmission = m.transmission().map(|t| t.transmission_factor().clamp(0.0, 1.0)).unwrap_or(0.0);
             let kind = match m.transmission() {
                 Some(t) if t.transmission_factor() > 0.0 => {
-                    if t.transmission_factor() < 1.0 {
-                        unsupported.push("transmissionFactor < 1 (rendered fully transmissive)");
-                    }
                     if t.transmission_texture().is_some() {
-                        unsupported.push("transmissionTexture");
-                    }
-                    if metallic > 0.0 {
-                        unsupported.push("metallic > 0 with transmission (rendered as a dielectric)");
+                        unsupported.push("transmissionTexture (its factor used)");
                     }
                     match m.volume() {
                         Some(v) if v.thickness_factor() > 0.0 => {
@@ -363,6 +358,7 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
                 normal_scale,
                 alpha_mode,
                 base_alpha: bc[3].clamp(0.0, 1.0),
+                transmission: if transmission > 0.0 { transmission } else { 1.0 },
             }
         })
         .collect()

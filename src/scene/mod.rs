@@ -76,6 +76,9 @@ pub struct Material {
     /// `alphaMode` with `baseColorFactor`.a (× the base colour texture's alpha).
     pub alpha_mode: AlphaMode,
     pub base_alpha: f32,
+    /// `KHR_materials_transmission` factor of a dielectric kind (1: all glass; below 1 glTF's
+    /// mix with the metal/dielectric base).
+    pub transmission: f32,
 }
 
 /// glTF `alphaMode` (scene-semantics.md, "What real-world assets carry").
@@ -143,6 +146,7 @@ impl Material {
             normal_scale: 1.0,
             alpha_mode: AlphaMode::Opaque,
             base_alpha: 1.0,
+            transmission: 1.0,
         }
     }
 
