@@ -527,18 +527,7 @@ pub const MIN_ULPS_ACROSS: f64 = 64.0;
 /// re-centring) that f32 cannot hold its shape, e.g. a 1 mm box 10 km from the rest of a scene.
 /// Checked in f64 on the accessor's bounds, before anything is rounded.
 fn check_precision(prim: &gltf::Primitive, mesh: &gltf::Mesh, world: DMat4) -> Result<(), String> {
-    let b = position_bounds(prim);
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for k in 0..8 {
-        let c = DVec3::new(
-            if k & 1 == 0 { b.min[0] } else { b.max[0] } as f64,
-            if k & 2 == 0 { b.min[1] } else { b.max[1] } as f64,
-            if k & 4 == 0 { b.min[2] } else { b.max[2] } as f64,
-        );
-        let w = world.transform_point3(c);
-        lo = lo.min(w);
-        hi = hi.max(w);
-    }
+    let (lo, hi) = world_bounds(prim, world);
     let size = (hi - lo).length();
     let far = lo.abs().max(hi.abs()).max_element();
     let ulp = far * f32::EPSILON as f64;
@@ -551,6 +540,23 @@ fn check_precision(prim: &gltf::Primitive, mesh: &gltf::Mesh, world: DMat4) -> R
         ));
     }
     Ok(())
+}
+
+/// World-space bounds (f64) of a primitive's POSITION bounds under `world`: its 8 corners.
+fn world_bounds(prim: &gltf::Primitive, world: DMat4) -> (DVec3, DVec3) {
+    let b = position_bounds(prim);
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for k in 0..8 {
+        let c = DVec3::new(
+            if k & 1 == 0 { b.min[0] } else { b.max[0] } as f64,
+            if k & 2 == 0 { b.min[1] } else { b.max[1] } as f64,
+            if k & 4 == 0 { b.min[2] } else { b.max[2] } as f64,
+        );
+        let w = world.transform_point3(c);
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    (lo, hi)
 }
 
 /// POSITION's min/max (glTF requires them), decoded like its values: a normalized integer
@@ -592,18 +598,10 @@ fn scene_origin(gscene: &gltf::Scene) -> DVec3 {
         let world = parent * node_matrix(&node);
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
-                let b = position_bounds(&prim);
-                for k in 0..8 {
-                    let c = DVec3::new(
-                        if k & 1 == 0 { b.min[0] } else { b.max[0] } as f64,
-                        if k & 2 == 0 { b.min[1] } else { b.max[1] } as f64,
-                        if k & 4 == 0 { b.min[2] } else { b.max[2] } as f64,
-                    );
-                    let w = world.transform_point3(c);
-                    if w.is_finite() {
-                        lo = lo.min(w);
-                        hi = hi.max(w);
-                    }
+                let (a, b) = world_bounds(&prim, world);
+                if a.is_finite() && b.is_finite() {
+                    lo = lo.min(a);
+                    hi = hi.max(b);
                 }
             }
         }
