@@ -2,12 +2,19 @@
 // pixel of the batch adds that pixel's samples in pass order: no two invocations share a pixel
 // and the sum order is fixed, so plain adds suffice and the result is deterministic.
 @compute @workgroup_size(WORKGROUP)
-fn accumulate(@builtin(global_invocation_id) gid: vec3u) {
+fn accumulate(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) li: u32) {
     let i = gid.x;
     let per_pass = min(batch.batch_size, pixel_count());
-    if i >= per_pass {
-        return;
+    var largest = 0.0;
+    if i < per_pass {
+        largest = accumulate_pixel(i, per_pass);
     }
+    record_largest_sample(largest, li);
+}
+
+// Adds pixel i's samples of every pass layer; returns the largest (max channel).
+fn accumulate_pixel(i: u32, per_pass: u32) -> f32 {
+    var largest = 0.0;
     for (var layer = 0u; layer < batch.passes; layer++) {
         let path = paths[layer * per_pass + i];
         let l = path.radiance;
@@ -17,10 +24,11 @@ fn accumulate(@builtin(global_invocation_id) gid: vec3u) {
             atomicAdd(&stats[S_NONFINITE], 1u);
             continue;
         }
-        atomicMax(&stats[S_MAX_SAMPLE], bitcast<u32>(max(max(l.x, max(l.y, l.z)), 0.0)));
+        largest = max(largest, max(l.x, max(l.y, l.z)));
         var px = film[pixel];
         px.sum += vec4f(l, 1.0);
         px.sum_sq += vec4f(l * l, 1.0);
         film[pixel] = px;
     }
+    return largest;
 }

@@ -26,6 +26,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "alpha",
     "alpha_none",
     "passes",
+    "largest_sample",
     "rng",
     "math",
     "sampling",

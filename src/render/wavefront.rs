@@ -243,7 +243,7 @@ impl Renderer {
                 mods.push("bindings_control");
             }
             mods.extend(&feature_modules);
-            mods.extend(["passes", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
+            mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
                 mods.extend(["mis", "splat", "connection"]);
             }
