@@ -62,3 +62,26 @@ fn bilinear_centre_is_the_mean_of_decoded_texels() {
     let wrong = Vec3::from([0, 1, 2].map(|c| srgb_to_linear(TEXELS.iter().map(|t| t[c] as f32 / 255.0).sum::<f32>() / 4.0)));
     assert!((wrong - want).abs().max_element() > 1e-2);
 }
+
+#[test]
+fn textures_over_the_binding_limit_are_downsampled() {
+    // A 4 × 2 sRGB texture halves to 2 × 1, each texel the linear-light mean of its 2 × 2 block;
+    // fit_within halves the largest texture until the total fits, and says so.
+    let px = |r: u8, a: u8| r as u32 | (r as u32) << 8 | (r as u32) << 16 | (a as u32) << 24;
+    let t = Texture { width: 4, height: 2, texels: vec![px(0, 255), px(255, 255), px(10, 0), px(10, 0), px(255, 255), px(0, 255), px(10, 0), px(10, 0)], wrap_s: Wrap::Repeat, wrap_t: Wrap::Repeat, nearest: false, srgb: true };
+    let d = t.downsampled();
+    assert_eq!((d.width, d.height), (2, 1));
+    // Mean of two black and two white texels in linear light is 0.5, sRGB-encoded 188.
+    assert_eq!(d.texels[0] & 255, 188, "{:x}", d.texels[0]);
+    assert_eq!(d.texels[0] >> 24, 255);
+    assert_eq!(d.texels[1] & 255, 10);
+    assert_eq!(d.texels[1] >> 24, 0);
+    let small = Texture { width: 1, height: 1, texels: vec![px(7, 255)], ..t.clone() };
+    let both = [small.clone(), t.clone()];
+    let (fit, warnings) = duality::scene::texture::fit_within(&both, 4 * (1 + 2));
+    assert_eq!(fit.iter().map(|t| (t.width, t.height)).collect::<Vec<_>>(), vec![(1, 1), (2, 1)]);
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("4×2") && warnings[0].contains("2×1"), "{}", warnings[0]);
+    let (same, none) = duality::scene::texture::fit_within(&both, 1 << 20);
+    assert!(none.is_empty() && same[1].width == 4);
+}

@@ -323,7 +323,12 @@ impl SceneGpu {
         if features.textures {
             let mut info = Vec::new();
             let mut texels: Vec<u32> = Vec::new();
-            for t in &scene.textures {
+            // Over the binding limit, the largest textures are halved (with a warning) first.
+            let (textures, reduced) = crate::scene::texture::fit_within(&scene.textures, max_binding);
+            for w in &reduced {
+                eprintln!("warning: {}: {w}", scene.path.display());
+            }
+            for t in textures.iter() {
                 let flags = t.wrap_s as u32 | (t.wrap_t as u32) << 2 | if t.nearest { layout::TEX_NEAREST } else { 0 } | if t.srgb { layout::TEX_SRGB } else { 0 };
                 info.push(layout::TexInfo { offset: texels.len() as u32, width: t.width, height: t.height, flags });
                 texels.extend(&t.texels);

@@ -96,3 +96,64 @@ pub fn from_gltf(path: &Path, img: &gltf::image::Data, sampler: &gltf::texture::
     let nearest = matches!(sampler.mag_filter(), Some(gltf::texture::MagFilter::Nearest));
     Ok(Texture { width: img.width, height: img.height, texels, wrap_s: wrap(sampler.wrap_s()), wrap_t: wrap(sampler.wrap_t()), nearest, srgb })
 }
+
+fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+impl Texture {
+    /// Half the size in each dimension (odd sizes round up): each texel the mean of its 2 × 2
+    /// block (edge texels repeated), averaged in linear light for sRGB textures and linearly
+    /// otherwise (alpha always linearly), as a mip level would be.
+    pub fn downsampled(&self) -> Texture {
+        let (w, h) = ((self.width + 1) / 2, (self.height + 1) / 2);
+        let decode = |t: u32, c: u32| -> f32 {
+            let v = ((t >> (8 * c)) & 255) as f32 / 255.0;
+            if self.srgb && c < 3 { srgb_to_linear(v) } else { v }
+        };
+        let encode = |v: f32, c: u32| -> u32 {
+            let v = if self.srgb && c < 3 { linear_to_srgb(v) } else { v };
+            ((v.clamp(0.0, 1.0) * 255.0 + 0.5) as u32) << (8 * c)
+        };
+        let mut texels = Vec::with_capacity((w * h) as usize);
+        for y in 0..h {
+            for x in 0..w {
+                let mut t = 0u32;
+                for c in 0..4 {
+                    let mut sum = 0.0;
+                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                        let sx = (2 * x + dx).min(self.width - 1);
+                        let sy = (2 * y + dy).min(self.height - 1);
+                        sum += decode(self.texels[(sy * self.width + sx) as usize], c);
+                    }
+                    t |= encode(sum / 4.0, c);
+                }
+                texels.push(t);
+            }
+        }
+        Texture { width: w, height: h, texels, ..self.clone() }
+    }
+}
+
+/// Textures that fit `max_bytes` of RGBA8 texels together: the largest halved until they do
+/// (a texture larger than the device can hold is more detail than a path tracer needs at that
+/// size, and beats refusing the scene). Returns the warnings saying which were reduced.
+pub fn fit_within(textures: &[Texture], max_bytes: u64) -> (std::borrow::Cow<'_, [Texture]>, Vec<String>) {
+    let bytes = |t: &[Texture]| t.iter().map(|t| t.texels.len() as u64 * 4).sum::<u64>();
+    let mut warnings = Vec::new();
+    if bytes(textures) <= max_bytes {
+        return (std::borrow::Cow::Borrowed(textures), warnings);
+    }
+    let mut out = textures.to_vec();
+    while bytes(&out) > max_bytes {
+        let Some((k, _)) = out.iter().enumerate().filter(|(_, t)| t.width > 1 || t.height > 1).max_by_key(|(_, t)| t.texels.len()) else { break };
+        let (w, h) = (out[k].width, out[k].height);
+        out[k] = out[k].downsampled();
+        warnings.push(format!("texture {k} ({w}×{h}) downsampled to {}×{} to fit the device's {} MiB storage binding", out[k].width, out[k].height, max_bytes >> 20));
+    }
+    (std::borrow::Cow::Owned(out), warnings)
+}
