@@ -66,7 +66,7 @@ fn tex_sample(id: u32, uv: vec2f) -> vec4f {
 // The material at a surface point: factors × textures.
 fn material_at(m_in: Material, tri: u32, b1: f32, b2: f32) -> Material {
     var m = m_in;
-    if m.base_tex == NO_TEXTURE && m.mr_tex == NO_TEXTURE {
+    if m.base_tex == NO_TEXTURE && m.mr_tex == NO_TEXTURE && m.transmission_tex == NO_TEXTURE {
         return m;
     }
     if m.base_tex != NO_TEXTURE {
@@ -78,6 +78,14 @@ fn material_at(m_in: Material, tri: u32, b1: f32, b2: f32) -> Material {
         // α = roughness²: scale roughness (√α) by the G channel.
         let r = sqrt(m.alpha) * mr.g;
         m.alpha = r * r;
+    }
+    if m.transmission_tex != NO_TEXTURE {
+        // The glass weight W = t (1 − metallic) scales with R; the base's renormalised
+        // metallic m / (1 − W) follows (the host stored m / (1 − W₀)); bsdf.wgsl's mix.
+        let w0 = m.transmission;
+        let w = w0 * clamp(tex_lookup(m.transmission_tex, tri, b1, b2).r, 0.0, 1.0);
+        m.metallic = select(1.0, min(m.metallic * (1.0 - w0) / (1.0 - w), 1.0), w < 1.0);
+        m.transmission = w;
     }
     return m;
 }

@@ -42,7 +42,8 @@ struct Material {
     base_alpha: f32,
     // Weight of the glass in glTF's transmission mix (1: all glass; see bsdf.wgsl).
     transmission: f32,
-    pad1: u32,
+    // transmissionTexture (R scales the glass weight), NO_TEXTURE for none.
+    transmission_tex: u32,
 }
 
 const ALPHA_OPAQUE: u32 = 0u;

@@ -282,3 +282,31 @@ fn transmission_factor_below_one_is_gltfs_mix() {
         common::assert_same_measurement(&pt, &run(i, spp), 4, 2.0 * 3.0 * 37.0, &format!("transmission mix: {i} against pt"));
     }
 }
+
+#[test]
+fn transmission_texture_scales_the_glass() {
+    // A thin glass quad (factor 1) whose transmissionTexture is 1 in its left half and 0 in its
+    // right, in front of an emitter: the left half shows the emitter through the glass (T ≈ 0.92,
+    // tinted by the base colour 0.5: ≈ 0.46), the right half is the opaque base, lit by nothing
+    // (≈ 0). Ignored, both halves would show the emitter.
+    let uv = [Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)];
+    let quad = |z: f32, r: f32, m: u32| -> Vec<Triangle> {
+        let p = [Vec3::new(-r, r, z), Vec3::new(r, r, z), Vec3::new(r, -r, z), Vec3::new(-r, -r, z)];
+        [[0, 3, 2], [0, 2, 1]].iter().map(|k| Triangle { p: k.map(|i| p[i]), uv: Some(k.map(|i| uv[i])), material: m, ..Default::default() }).collect()
+    };
+    let mut glass = Material::glass("pane", 1.5, 0.0, true);
+    glass.base_color = Vec3::splat(0.5);
+    glass.transmission_texture = Some(TexRef::plain(0));
+    let light = Material::lambertian("light", Vec3::ZERO).emissive(Vec3::ONE, false);
+    let mut tris = quad(0.0, 1.0, 0);
+    tris.extend(quad(-1.0, 2.0, 1));
+    let cam = Camera::look_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, Vec3::Y, 2.0 * (0.8f32 / 3.0).atan());
+    let mut s = mesh::scene("transmission texture", tris, vec![glass, light], vec![], Some(cam));
+    s.textures = vec![Texture { width: 2, height: 1, texels: vec![0xffffffff, 0xff000000], wrap_s: Wrap::Clamp, wrap_t: Wrap::Clamp, nearest: true, srgb: false }];
+    let f = render(&s, Integrator::Pt, 16);
+    let h = SIZE / 2;
+    let left = region(&f, 1, h - 1, 1, SIZE - 1);
+    let right = region(&f, h + 1, SIZE - 1, 1, SIZE - 1);
+    assert!(left.min_element() > 0.35 && left.max_element() < 0.55, "glass half: {left:?}");
+    assert!(right.max_element() < 0.1, "opaque half: {right:?}");
+}

@@ -29,7 +29,8 @@ pub struct Material {
     pub base_alpha: f32,
     /// Glass weight W_g = t (1 − metallic) of glTF's transmission mix (1: all glass).
     pub transmission: f32,
-    pub pad1: u32,
+    /// `transmissionTexture`'s reference (its R channel scales the glass weight), NO_TEXTURE for none.
+    pub transmission_tex: u32,
 }
 
 pub const ALPHA_OPAQUE: u32 = 0;
@@ -315,7 +316,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(Bvh4Node, "Bvh4Node", [lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, child, count]),
         layout_of!(Material, "Material", [
                 base_color, kind, emission, double_sided, spec_f0, metallic, sigma, alpha, ior, spec_f90, base_tex, mr_tex, emissive_tex,
-                normal_tex, normal_scale, alpha_mode, alpha_cutoff, base_alpha, transmission, pad1
+                normal_tex, normal_scale, alpha_mode, alpha_cutoff, base_alpha, transmission, transmission_tex
             ]),
         layout_of!(TexRef, "TexRef", [row0, tex, row1, uv_set]),
         layout_of!(Light, "Light", [position, kind, emission, tri, direction, radius, pmf, area, double_sided, pad, cos_outer, spot_scale, pad1, pad2]),

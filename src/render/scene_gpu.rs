@@ -96,6 +96,7 @@ pub fn gpu_material(m: &crate::scene::Material) -> layout::Material {
         mr_tex: layout::NO_TEXTURE,
         emissive_tex: layout::NO_TEXTURE,
         normal_tex: layout::NO_TEXTURE,
+        transmission_tex: layout::NO_TEXTURE,
         normal_scale: m.normal_scale,
         alpha_mode: match m.alpha_mode {
             AlphaMode::Opaque => layout::ALPHA_OPAQUE,
@@ -129,6 +130,7 @@ pub fn gpu_materials(scene: &Scene, textured: bool) -> (Vec<layout::Material>, V
             mr_tex: slot(m.metallic_roughness_texture),
             emissive_tex: slot(m.emissive_texture),
             normal_tex: slot(m.normal_texture),
+            transmission_tex: slot(m.transmission_texture),
             ..gpu_material(m)
         })
         .collect();

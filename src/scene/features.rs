@@ -33,7 +33,9 @@ impl Features {
         Features {
             lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
             pbr: scene.materials.iter().any(|m| {
-                m.kind == MaterialKind::Pbr || (matches!(m.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric) && m.transmission * (1.0 - m.metallic) < 1.0)
+                let glass = matches!(m.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric);
+                // glTF's transmission mix needs the metal/dielectric code too.
+                m.kind == MaterialKind::Pbr || (glass && (m.transmission * (1.0 - m.metallic) < 1.0 || m.transmission_texture.is_some()))
             }),
             dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric),
             thin_dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::ThinDielectric),

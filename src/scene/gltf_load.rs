@@ -294,14 +294,14 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
             let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
             let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
             let ior = m.ior().unwrap_or(1.5);
-            let mut unsupported = Vec::new();
+            // Material extensions the gltf crate does not parse (clearcoat, sheen, anisotropy,
+            // iridescence, ...): rendered without them, named in a warning (scene-semantics.md).
+            let unsupported: Vec<String> = m.extensions().map(|e| e.keys().cloned().collect()).unwrap_or_default();
             let mut sigma = Vec3::ZERO;
             let transmission = m.transmission().map(|t| t.transmission_factor().clamp(0.0, 1.0)).unwrap_or(0.0);
             let kind = match m.transmission() {
                 Some(t) if t.transmission_factor() > 0.0 => {
-                    if t.transmission_texture().is_some() {
-                        unsupported.push("transmissionTexture (its factor used)");
-                    }
+
                     match m.volume() {
                         Some(v) if v.thickness_factor() > 0.0 => {
                             let c = Vec3::from(v.attenuation_color());
@@ -334,7 +334,7 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
                 gltf::material::AlphaMode::Blend => AlphaMode::Blend,
             };
             for u in unsupported {
-                w.add(&format!("{u} in material '{name}' (not yet supported)"));
+                w.add(&format!("{u} in material '{name}' (rendered without it)"));
             }
             if !(ior >= 1.0 && ior.is_finite()) {
                 w.add(&format!("ior {ior} in material '{name}' (clamped to 1)"));
@@ -359,6 +359,7 @@ fn load_materials(doc: &gltf::Document, w: &mut Warnings, textures: &mut Texture
                 alpha_mode,
                 base_alpha: bc[3].clamp(0.0, 1.0),
                 transmission: if transmission > 0.0 { transmission } else { 1.0 },
+                transmission_texture: m.transmission().and_then(|t| t.transmission_texture()).and_then(|i| textures.add(&i, false, w, "transmissionTexture")),
             }
         })
         .collect()

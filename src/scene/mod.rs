@@ -79,6 +79,8 @@ pub struct Material {
     /// `KHR_materials_transmission` factor of a dielectric kind (1: all glass; below 1 glTF's
     /// mix with the metal/dielectric base).
     pub transmission: f32,
+    /// `transmissionTexture`: its R channel multiplies the factor.
+    pub transmission_texture: Option<TexRef>,
 }
 
 /// glTF `alphaMode` (scene-semantics.md, "What real-world assets carry").
@@ -147,6 +149,7 @@ impl Material {
             alpha_mode: AlphaMode::Opaque,
             base_alpha: 1.0,
             transmission: 1.0,
+            transmission_texture: None,
         }
     }
 
