@@ -15,6 +15,10 @@ fn tri_vertex(tri: u32, k: u32) -> vec3f {
     return tri_verts[3u * tri + k].xyz;
 }
 
+fn tri_material(tri: u32) -> u32 {
+    return bitcast<u32>(tri_verts[3u * tri].w);
+}
+
 // (v[kx], v[ky], v[kz]) with kx = (kz + 1) % 3, ky = (kz + 2) % 3: a rotation, done with selects
 // because a per-invocation vector index costs far more on some drivers (lavapipe) than it should.
 fn permute3(v: vec3f, kz: u32) -> vec3f {

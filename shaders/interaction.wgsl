@@ -28,7 +28,7 @@ fn make_interaction(hit: Hit) -> Interaction {
     if dot(ns, ng) < 0.0 {
         ns = -ns; // the shading normal lies in the geometric normal's hemisphere
     }
-    let material = bitcast<u32>(tri_verts[3u * hit.tri].w);
+    let material = tri_material(hit.tri);
     // A mapped normal that turns below the geometric surface is not used (no light through it).
     let nm = apply_normal_map(materials[material], hit.tri, hit.b1, hit.b2, ns, ng);
     if dot(nm, ng) > 0.0 {

@@ -39,10 +39,6 @@ fn area_le(light: Light, ng: vec3f, w: vec3f) -> vec3f {
     return light.emission;
 }
 
-fn tri_material(tri: u32) -> u32 {
-    return bitcast<u32>(tri_verts[3u * tri].w);
-}
-
 // glTF's spot falloff along w (from the light): t² with t = clamp((cos θ − cos_outer)·scale, 0, 1).
 fn spot_falloff(light: Light, w: vec3f) -> f32 {
     let t = clamp((dot(light.direction, w) - light.cos_outer) * light.spot_scale, 0.0, 1.0);

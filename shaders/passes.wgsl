@@ -28,4 +28,3 @@ fn camera_sample(l: u32, rng: ptr<function, u32>) -> CameraRay {
 fn splat_slot(l: u32, pixel: u32) -> u32 {
     return (l / pixel_count()) * pixel_count() + pixel;
 }
-

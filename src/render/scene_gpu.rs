@@ -74,11 +74,11 @@ pub fn gpu_material(m: &crate::scene::Material) -> layout::Material {
     // glTF's transmission mix (shaders/bsdf.wgsl): glass weight W_g = t (1 − metallic), the
     // metal/dielectric part's metallic m / (1 − W_g).
     let glass = matches!(m.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric);
-    let (w_glass, metallic) = if glass {
-        let w = (m.transmission * (1.0 - m.metallic)).clamp(0.0, 1.0);
-        (w, if w < 1.0 { (m.metallic / (1.0 - w)).min(1.0) } else { 0.0 })
-    } else {
-        (1.0, m.metallic)
+    let w_glass = m.glass_weight();
+    let metallic = match (glass, w_glass < 1.0) {
+        (true, true) => (m.metallic / (1.0 - w_glass)).min(1.0),
+        (true, false) => 0.0,
+        (false, _) => m.metallic,
     };
     layout::Material {
         base_color: m.base_color.into(),

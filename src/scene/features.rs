@@ -32,11 +32,8 @@ impl Features {
     pub fn of(scene: &Scene) -> Features {
         Features {
             lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
-            pbr: scene.materials.iter().any(|m| {
-                let glass = matches!(m.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric);
-                // glTF's transmission mix needs the metal/dielectric code too.
-                m.kind == MaterialKind::Pbr || (glass && (m.transmission * (1.0 - m.metallic) < 1.0 || m.transmission_texture.is_some()))
-            }),
+            // glTF's transmission mix needs the metal/dielectric code too.
+            pbr: scene.materials.iter().any(|m| m.kind == MaterialKind::Pbr || m.is_transmission_mix()),
             dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric),
             thin_dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::ThinDielectric),
             absorption: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric && m.sigma.max_element() > 0.0),
@@ -50,10 +47,7 @@ impl Features {
             textures: !scene.textures.is_empty(),
             normal_maps: !scene.textures.is_empty() && scene.triangles.iter().any(|t| t.tangent.is_some() && scene.materials[t.material as usize].normal_texture.is_some()),
             alpha: scene.materials.iter().any(|m| m.alpha_mode != AlphaMode::Opaque),
-            uv1: !scene.textures.is_empty()
-                && scene.materials.iter().any(|m| {
-                    [m.base_color_texture, m.metallic_roughness_texture, m.emissive_texture, m.normal_texture].iter().flatten().any(|r| r.uv_set == 1)
-                }),
+            uv1: !scene.textures.is_empty() && scene.materials.iter().any(|m| m.texture_refs().iter().flatten().any(|r| r.uv_set == 1)),
         }
     }
 

@@ -14,7 +14,6 @@ pub use features::Features;
 pub use gltf_load::load_gltf;
 pub use texture::Texture;
 
-
 use glam::{Vec2, Vec3, Vec4};
 use std::path::PathBuf;
 
@@ -179,6 +178,25 @@ impl Material {
     }
     pub fn is_emissive(&self) -> bool {
         self.emission.max_element() > 0.0
+    }
+
+    /// Every texture slot (base colour, metallic-roughness, emissive, normal, transmission).
+    pub fn texture_refs(&self) -> [Option<TexRef>; 5] {
+        [self.base_color_texture, self.metallic_roughness_texture, self.emissive_texture, self.normal_texture, self.transmission_texture]
+    }
+
+    /// The glass's weight in glTF's transmission mix, W = t (1 − metallic) (1 for other kinds;
+    /// shaders/bsdf.wgsl).
+    pub fn glass_weight(&self) -> f32 {
+        match self.kind {
+            MaterialKind::Dielectric | MaterialKind::ThinDielectric => (self.transmission * (1.0 - self.metallic)).clamp(0.0, 1.0),
+            _ => 1.0,
+        }
+    }
+
+    /// Whether the BSDF is glTF's mix of glass and the metal/dielectric base.
+    pub fn is_transmission_mix(&self) -> bool {
+        self.glass_weight() < 1.0 || (matches!(self.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric) && self.transmission_texture.is_some())
     }
 }
 
