@@ -379,6 +379,32 @@ def glass_sphere(area=False):
     b.write("glass-sphere-area" if area else "glass-sphere")
 
 
+def mirror_caustic(area=False):
+    """The caustic no (s, t) connection can sample: the glass sphere's caustic on the plane, seen
+    in a mirror (light -> glass -> glass -> plane -> mirror -> pinhole, L S S D S E). BDPT renders
+    the reflected caustic black; vertex merging finds it. With area=True the point light becomes
+    a small quad of the same power, so that path tracing can make a reference (slowly)."""
+    b = Builder()
+    white = b.material("plane", (0.8, 0.8, 0.8))
+    glass = b.glass_material("glass", ior=1.5)
+    mirror = b.pbr_material("mirror", (0.95, 0.95, 0.95), 1.0, 0.0)
+    b.mesh("plane", [[(-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3)]], white)
+    b.sphere("sphere", (0.0, 0.5, 0.0), 0.5, glass, 32, 64)
+    # A vertical mirror behind the sphere, facing the camera (+z).
+    b.mesh("mirror", [[(-1.6, 0.0, -1.3), (1.6, 0.0, -1.3), (1.6, 2.0, -1.3), (-1.6, 2.0, -1.3)]], mirror)
+    pos, intensity = (0.3, 2.2, 0.9), 8.0
+    if area:
+        s = 0.1
+        le = intensity / (4 * s * s)
+        light = b.material("light", (0.0, 0.0, 0.0), emission=(le, le, le))
+        x, y, z = pos
+        b.mesh("light", [[(x - s, y, z - s), (x + s, y, z - s), (x + s, y, z + s), (x - s, y, z + s)]], light)
+    else:
+        b.point_light("point", pos, (1.0, 1.0, 1.0), intensity)
+    b.camera("camera", (0.0, 1.3, 3.4), (0.0, 0.6, 0.0), 40.0)
+    b.write("mirror-caustic-area" if area else "mirror-caustic")
+
+
 def cornell_spheres():
     """A Cornell box with a glass sphere and a mirror sphere instead of the boxes."""
     b = Builder()
@@ -521,7 +547,8 @@ def textured_box():
 
 
 SCENES = {"cornell-box": cornell_box, "point-box": point_box, "light-on-wall": light_on_wall, "door-ajar": door_ajar, "sun-courtyard": sun_courtyard, "glass-sphere": glass_sphere,
-          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box, "sky-courtyard": sky_courtyard, "textured-box": textured_box}
+          "glass-sphere-area": lambda: glass_sphere(area=True), "cornell-spheres": cornell_spheres, "veach-mis": veach_mis, "spot-box": spot_box, "sky-courtyard": sky_courtyard, "textured-box": textured_box,
+          "mirror-caustic": mirror_caustic, "mirror-caustic-area": lambda: mirror_caustic(area=True)}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(SCENES)

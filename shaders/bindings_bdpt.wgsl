@@ -17,4 +17,7 @@
 // Exclusive prefix sum of vertex_count over the batch's slots, and the total at [batch_size]
 // (the light vertex cache's index: `cache_light_vertices`).
 @group(1) @binding(13) var<storage, read_write> vertex_offsets: array<u32>;
+// Vertex merging's hash grid of the batch's light vertices (merging.wgsl): per-cell counts,
+// cell starts, then the vertices' indices sorted by cell and, within a cell, by index.
+@group(1) @binding(14) var<storage, read_write> merge_grid: array<atomic<u32>>;
 @group(2) @binding(0) var<uniform> batch: BatchParams;

@@ -1,11 +1,46 @@
-// MIS for light tracing and BDPT: SmallVCM's recursive quantities dVCM and dVC (Georgiev,
-// "Implementing Vertex Connection and Merging", 2012), vertex merging off. Each pdf or pdf ratio
-// passes through mis(): the balance heuristic, or the power heuristic with β = 2.
+// MIS for light tracing, BDPT and VCM: SmallVCM's recursive quantities dVCM, dVC and dVM
+// (Georgiev, "Implementing Vertex Connection and Merging", 2012). Each pdf or pdf ratio passes
+// through mis(): the balance heuristic, or the power heuristic with β = 2.
 
 override MIS_POWER: bool = false;
+// Camera subpaths against stored light vertices (BDPT, VCM, PPM); false: light tracing.
 override BDPT: bool = true;
 // BDPT's s ≥ 2 connections through the light vertex cache (`--connections cache`).
 override LIGHT_VERTEX_CACHE: bool = false;
+// Vertex merging (VCM, PPM) and vertex connection (BDPT, VCM; off: PPM, merging only).
+override VERTEX_MERGING: bool = false;
+override VERTEX_CONNECTION: bool = true;
+
+// Merging only, SmallVCM's PPM mode: one merge at the first non-specular camera vertex, weight 1.
+fn ppm() -> bool {
+    return VERTEX_MERGING && !VERTEX_CONNECTION;
+}
+
+// One iteration's merging constants [tech. rep. §4.2]: radius r, MIS factors mis(η_VCM) and
+// mis(1/η_VCM), and the density estimate's 1/(π r² N_VM), with η_VCM = π r² N_VM / N_VC.
+struct MergeParams {
+    radius: f32,
+    vm_weight: f32,
+    vc_weight: f32,
+    vm_norm: f32,
+}
+
+// Iteration i = the batch's first sample + 1, r_i = r₀ · i^((α − 1)/2) (Knaus & Zwicker 2011).
+// All subpaths of a batch share it, so the light and camera sides of each merge agree on η;
+// N_VM is the batch's light subpaths (every one is in its grid), N_VC = 1 (paired or cached
+// connections both connect each light subpath once in expectation).
+fn merge_params() -> MergeParams {
+    if !VERTEX_MERGING {
+        return MergeParams(0.0, 0.0, 0.0, 0.0);
+    }
+    let i = f32(batch.sample_index) + 1.0;
+    let r = globals.merge_radius * pow(i, 0.5 * (globals.radius_alpha - 1.0));
+    let eta = PI * r * r * f32(batch.batch_size);
+    if !(eta > 0.0) || !(eta < F32_MAX) {
+        return MergeParams(0.0, 0.0, 0.0, 0.0);
+    }
+    return MergeParams(r, mis(eta), select(0.0, mis(1.0 / eta), VERTEX_CONNECTION), 1.0 / eta);
+}
 
 fn mis(x: f32) -> f32 {
     if MIS_POWER {
@@ -31,10 +66,23 @@ fn advance_mis(path: ptr<function, SubpathState>, m: Material, si: Interaction, 
     if bs.delta {
         (*path).dvcm = 0.0;
         (*path).dvc *= mis(cos_out);
+        if VERTEX_MERGING {
+            (*path).dvm *= mis(cos_out);
+        }
         return;
     }
+    (*path).flags &= ~SUBPATH_SPECULAR;
     let pdf_rev = bsdf_pdf(m, bs.wi, wo, si.ng, si.ns);
-    (*path).dvc = mis(cos_out / bs.pdf) * ((*path).dvc * mis(pdf_rev) + (*path).dvcm);
+    if VERTEX_MERGING {
+        // [tech. rep. (35)-(36)] with merging: η_VCM and 1/η_VCM enter dVC and dVM.
+        let mp = merge_params();
+        let k = mis(cos_out / bs.pdf);
+        let dvc = (*path).dvc;
+        (*path).dvc = k * (dvc * mis(pdf_rev) + (*path).dvcm + mp.vm_weight);
+        (*path).dvm = k * ((*path).dvm * mis(pdf_rev) + (*path).dvcm * mp.vc_weight + 1.0);
+    } else {
+        (*path).dvc = mis(cos_out / bs.pdf) * ((*path).dvc * mis(pdf_rev) + (*path).dvcm);
+    }
     (*path).dvcm = mis(1.0 / bs.pdf);
 }
 
@@ -56,5 +104,8 @@ fn arrive(path: ptr<function, SubpathState>, si: Interaction, m: Material, t: f3
     }
     (*path).dvcm /= mis(cos_in);
     (*path).dvc /= mis(cos_in);
+    if VERTEX_MERGING {
+        (*path).dvm /= mis(cos_in);
+    }
     return true;
 }

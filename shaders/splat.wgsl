@@ -57,13 +57,23 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
     fixed_add(acc, 6u * slot + 4u, c.z);
 }
 
-// Strategy images kept: Σ_{d ≤ depth} (d + 2).
+// Connection strategy images kept: Σ_{d ≤ depth} (d + 2).
 fn strategy_image_count() -> u32 {
     if globals.strategy_depth == 0xffffffffu {
         return 0u;
     }
     let d = globals.strategy_depth;
     return (d + 1u) * (d + 4u) / 2u;
+}
+
+// All strategy images kept: the connections', then (vertex merging) Σ_{1 ≤ d ≤ depth} d merges'.
+fn strategy_image_total() -> u32 {
+    let n = strategy_image_count();
+    if n == 0u || !VERTEX_MERGING {
+        return n;
+    }
+    let d = globals.strategy_depth;
+    return n + d * (d + 1u) / 2u;
 }
 
 // Reads and clears one pixel's fixed-point sum: the pass's value.
@@ -103,14 +113,33 @@ fn strategy_slot(k: u32, slot: u32) -> u32 {
     return (k * globals.max_passes + slot / n) * n + slot % n;
 }
 
-// A contribution of strategy (s, t) with MIS weight w to splat slot `slot`.
+// Merge strategy (s, t), s ≥ 1, t ≥ 2 → image index, after all connection images: depth
+// d = s + t − 2 has s = 1 … d (src/render/mod.rs `strategy_of`).
+fn merge_index(s: u32, t: u32) -> u32 {
+    let d = s + t - 2u;
+    return strategy_image_count() + (d - 1u) * d / 2u + s - 1u;
+}
+
+// A contribution with MIS weight w to splat slot `slot`, and to strategy image k's pair.
+fn splat_strategy(slot: u32, c: vec3f, k: u32, w: f32) {
+    splat_rgb(ACC_STRATEGY, strategy_slot(2u * k, slot), c);
+    if w > 0.0 {
+        splat_rgb(ACC_STRATEGY, strategy_slot(2u * k + 1u, slot), c / w);
+    }
+}
+
+// A contribution of connection strategy (s, t) with MIS weight w to splat slot `slot`.
 fn splat_contribution(slot: u32, c: vec3f, s: u32, t: u32, w: f32) {
     splat_rgb(ACC_SPLAT, slot, c);
     if s + t >= 2u && s + t - 2u <= globals.strategy_depth {
-        let k = strategy_index(s, t);
-        splat_rgb(ACC_STRATEGY, strategy_slot(2u * k, slot), c);
-        if w > 0.0 {
-            splat_rgb(ACC_STRATEGY, strategy_slot(2u * k + 1u, slot), c / w);
-        }
+        splat_strategy(slot, c, strategy_index(s, t), w);
+    }
+}
+
+// A contribution of merge strategy (s, t) (merging.wgsl).
+fn splat_merge(slot: u32, c: vec3f, s: u32, t: u32, w: f32) {
+    splat_rgb(ACC_SPLAT, slot, c);
+    if s + t - 2u <= globals.strategy_depth {
+        splat_strategy(slot, c, merge_index(s, t), w);
     }
 }

@@ -141,6 +141,12 @@ struct Globals {
     // to a power of two), so the splats' resolution and range are relative to the scene's
     // brightness (src/render/wavefront.rs `splat_scale`).
     splat_scale: f32,
+    // Vertex merging (VCM, PPM): the first iteration's radius r₀ (scene units), the radius
+    // exponent α of r_i = r₀ · i^((α − 1)/2), and the hash grid's bucket count (a power of two).
+    merge_radius: f32,
+    radius_alpha: f32,
+    merge_cells: u32,
+    pad: u32,
 }
 
 // Per-batch parameters (uniform, dynamic offset: many batches in one submission).
@@ -182,10 +188,17 @@ struct SubpathState {
     // the throughput relative to its start, so survival does not depend on the scene's scale or
     // its lights' brightness (a light subpath starts at Le · A · π / pmf, not at 1).
     rr_norm: f32,
+    // SmallVCM's dVM (vertex merging; 0 when merging is off).
+    dvm: f32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 // The subpath starts at an infinitely distant light: no 1/r² at its first segment (SmallVCM).
 const SUBPATH_INFINITE: u32 = 1u;
+// Every vertex so far is specular (PPM counts emitters only on such camera paths, SmallVCM).
+const SUBPATH_SPECULAR: u32 = 2u;
 
 // A stored light subpath vertex (not the light point itself).
 struct LightVertex {
@@ -205,7 +218,7 @@ struct LightVertex {
     tri: u32,
     b1: f32,
     b2: f32,
-    pad: u32,
+    dvm: f32,
 }
 
 // A connection (shadow) ray whose unoccluded contribution is splatted into a pixel.

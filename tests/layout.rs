@@ -31,10 +31,13 @@ fn rust_structs_match_naga_layout() {
 #[test]
 fn every_stage_validates() {
     let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate"];
-    let bidir = ["generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "generate_camera", "shade_camera", "splat"];
-    for (normals, environment, textures, normal_map, alpha) in
-        [("normals", "environment", "textures", "normal_map", "alpha"), ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none")]
-    {
+    let bidir = [
+        "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "splat",
+    ];
+    for (normals, environment, textures, normal_map, alpha, merging) in [
+        ("normals", "environment", "textures", "normal_map", "alpha", "merging"),
+        ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none", "merging_none"),
+    ] {
         for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
             for stage in stages {
                 let path = format!("stages/{stage}");
@@ -42,8 +45,11 @@ fn every_stage_validates() {
                     "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
                     "interaction", "lights", "microfacet", "bsdf",
                 ];
+                if stage.starts_with("grid_") && merging == "merging_none" {
+                    continue; // the merge grid's stages exist only with merging
+                }
                 if bindings == "bindings_bdpt" {
-                    mods.extend(["mis", "splat", "connection"]);
+                    mods.extend(["mis", "splat", "connection", merging]);
                 }
                 mods.push(&path);
                 let src = shader::compose(&mods);

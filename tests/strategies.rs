@@ -29,7 +29,7 @@ fn strategy_render(mis: MisHeuristic, connections: Connections, seed: u32) -> (d
     let film = r.film().unwrap();
     common::assert_finite(&film, &stats);
     assert_eq!(stats.overflows, 0);
-    (film, r.strategy_images().unwrap())
+    (film, r.strategy_images().unwrap().into_iter().map(|(st, w, u)| ((st.s, st.t), w, u)).collect())
 }
 
 fn check(mis: MisHeuristic, connections: Connections) {

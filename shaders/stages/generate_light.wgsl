@@ -19,7 +19,7 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     let u_pos = rng_next2(&rng);
     let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));
     let e = sample_le(u_sel, u_pos, u_dir);
-    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0);
+    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0, 0.0, 0u, 0u, 0u);
     queue_in[i] = i;
     if !e.ok {
         paths[i] = path; // beta 0: shade_light ends it
@@ -39,6 +39,9 @@ fn generate_light(@builtin(global_invocation_id) gid: vec3u) {
     path.rr_norm = select(0.0, min(1.0 / b0, F32_MAX), b0 > 0.0);
     path.dvcm = mis(e.pdf_pos / e.pdf_emit);
     path.dvc = select(mis(e.cos_l / e.pdf_emit), 0.0, e.is_delta);
+    if VERTEX_MERGING {
+        path.dvm = path.dvc * merge_params().vc_weight; // [tech. rep. (33)]
+    }
     path.flags = select(0u, SUBPATH_INFINITE, e.is_infinite);
     paths[i] = path;
 }

@@ -1,7 +1,22 @@
-// shade_camera: a BDPT camera subpath vertex. Completes its MIS quantities, then every strategy
-// that ends here: s = 0 (the subpath found an emitter) [tech. rep. (42)-(43)], s = 1 (a light
-// sample) [(44)-(45)], s ≥ 2 (connections to each stored vertex of the paired light subpath)
-// [(40)-(41)], paired or through the light vertex cache; then samples the next direction in radiance transport [(34)-(36)].
+// shade_camera: a BDPT (VCM, PPM) camera subpath vertex. Completes its MIS quantities, then
+// every strategy that ends here: s = 0 (the subpath found an emitter) [tech. rep. (42)-(43)],
+// s = 1 (a light sample) [(44)-(45)], s ≥ 2 (connections to each stored vertex of the paired
+// light subpath, or through the light vertex cache) [(40)-(41)], merges with the light vertices
+// within r (merging.wgsl) [(38)-(39)]; then samples the next direction in radiance transport
+// [(34)-(36)]. PPM (merging only) merges at the first non-specular vertex and ends there, and
+// counts emitters only where every vertex before was specular (SmallVCM).
+
+// The s = 0 weight: 1 when seen directly; PPM counts only all-specular camera paths (weight 1),
+// since its merges cover every other path.
+fn emitter_weight(path: SubpathState, w_camera: f32) -> f32 {
+    if path.length <= 1u {
+        return 1.0;
+    }
+    if ppm() {
+        return select(0.0, 1.0, (path.flags & SUBPATH_SPECULAR) != 0u);
+    }
+    return mis_weight(0.0, w_camera);
+}
 
 @compute @workgroup_size(WORKGROUP)
 fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
@@ -18,11 +33,10 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         // no 1/r² for a light at infinity). Seen directly it has no other strategy: weight 1.
         if HAS_ENVIRONMENT && path.length - 1u <= globals.max_depth {
             let eh = env_hit(path.dir);
-            var w = 1.0;
-            if path.length > 1u {
-                w = mis_weight(0.0, mis(eh.pdf_li) * path.dvcm + mis(eh.pdf_emit) * path.dvc);
+            let w = emitter_weight(path, mis(eh.pdf_li) * path.dvcm + mis(eh.pdf_emit) * path.dvc);
+            if w > 0.0 {
+                splat_contribution(path.pixel, path.beta * eh.le * w, 0u, t, w);
             }
-            splat_contribution(path.pixel, path.beta * eh.le * w, 0u, t, w);
         }
         return;
     }
@@ -38,13 +52,12 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         let light = lights[si.light];
         let le = area_le(light, si.ng, wo) * emission_scale(m, hit.tri, hit.b1, hit.b2);
         if any(le > vec3f(0.0)) {
-            var w = 1.0;
-            if path.length > 1u {
-                let direct_pdf_a = light.pmf / light.area;
-                let emission_pdf_w = direct_pdf_a * pdf_le_dir_area(si.light, si.ng, wo);
-                w = mis_weight(0.0, mis(direct_pdf_a) * path.dvcm + mis(emission_pdf_w) * path.dvc);
+            let direct_pdf_a = light.pmf / light.area;
+            let emission_pdf_w = direct_pdf_a * pdf_le_dir_area(si.light, si.ng, wo);
+            let w = emitter_weight(path, mis(direct_pdf_a) * path.dvcm + mis(emission_pdf_w) * path.dvc);
+            if w > 0.0 {
+                splat_contribution(path.pixel, path.beta * le * w, 0u, t, w);
             }
-            splat_contribution(path.pixel, path.beta * le * w, 0u, t, w);
         }
     }
     if path.length > globals.max_depth {
@@ -56,7 +69,8 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     let u_sel = rng_next(&rng);
     let u_light = vec3f(rng_next(&rng), rng_next2(&rng));
     let delta = is_delta_bsdf(m);
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !delta {
+    let mp = merge_params();
+    if VERTEX_CONNECTION && (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !delta {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);
@@ -69,7 +83,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
                 if !ls.is_delta {
                     w_light = mis(bsdf_dir / ls.pdf);
                 }
-                let w_camera = mis(ls.emit_pdf_w * cos_x / (ls.direct_pdf_w * ls.cos_l)) * (path.dvcm + path.dvc * mis(bsdf_rev));
+                let w_camera = mis(ls.emit_pdf_w * cos_x / (ls.direct_pdf_w * ls.cos_l)) * (mp.vm_weight + path.dvcm + path.dvc * mis(bsdf_rev));
                 let w = mis_weight(w_light, w_camera);
                 let c = path.beta * f * ls.li * (w / ls.pdf);
                 var target_p = ls.p;
@@ -83,7 +97,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     }
 
     // s ≥ 2: connections to stored light vertices (a delta vertex cannot be connected).
-    if !delta {
+    if VERTEX_CONNECTION && !delta {
         if LIGHT_VERTEX_CACHE {
             // Davidovič et al. 2014: N_c vertices drawn uniformly from all light vertices of the
             // batch, N_c = |C| / N_L on average (rounded at random), so each light subpath is
@@ -108,7 +122,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
                     }
                     let lv = light_vertices[lo * globals.max_light_vertices + k - vertex_offsets[lo]];
                     if lv.length + path.length <= globals.max_depth {
-                        connect_vertices(path, si, m, wo, lv, t);
+                        connect_vertices(path, si, m, wo, lv, t, mp);
                     }
                 }
             }
@@ -120,9 +134,17 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
                 if lv.length + path.length > globals.max_depth {
                     break;
                 }
-                connect_vertices(path, si, m, wo, lv, t);
+                connect_vertices(path, si, m, wo, lv, t, mp);
             }
         }
+    }
+
+    // Merges (a delta vertex cannot merge: its BSDF has no density).
+    if VERTEX_MERGING && !delta && mp.radius > 0.0 {
+        merge_vertices(path, si, m, wo, t, mp);
+    }
+    if ppm() && !delta {
+        return;
     }
 
     // Extend.
@@ -131,7 +153,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
 }
 
 // s ≥ 2 [tech. rep. (40)-(41)]: camera vertex si (t vertices) to light vertex lv.
-fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f, lv: LightVertex, t: u32) {
+fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f, lv: LightVertex, t: u32, mp: MergeParams) {
     let d = lv.p - si.p;
     let r2 = dot(d, d);
     if !(r2 > 0.0) {
@@ -151,8 +173,8 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
     let l_dir_a = bsdf_pdf(ml, lv.wo, -dir, lv.ng, lv.ns) * abs(dot(si.ng, dir)) / r2;
     let c_rev = bsdf_pdf(m, dir, wo, si.ng, si.ns);
     let l_rev = bsdf_pdf(ml, -dir, lv.wo, lv.ng, lv.ns);
-    let w_light = mis(c_dir_a) * (lv.dvcm + lv.dvc * mis(l_rev));
-    let w_camera = mis(l_dir_a) * (path.dvcm + path.dvc * mis(c_rev));
+    let w_light = mis(c_dir_a) * (mp.vm_weight + lv.dvcm + lv.dvc * mis(l_rev));
+    let w_camera = mis(l_dir_a) * (mp.vm_weight + path.dvcm + path.dvc * mis(c_rev));
     let w = mis_weight(w_light, w_camera);
     let c = path.beta * lv.beta * f_c * f_l * (w / r2);
     let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);

@@ -22,15 +22,17 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
     let k = path.length;
     let delta = is_delta_bsdf(m);
     // Stored compactly: a delta vertex (never connected) takes no slot, so slots 0 .. count − 1
-    // are exactly this subpath's connectable vertices, in order of length.
+    // are exactly this subpath's connectable vertices, in order of length. A connection adds an
+    // edge (k + 1 ≤ D), a merge does not (k ≤ D).
     let stored = vertex_count[p];
-    if BDPT && !delta && k + 1u <= globals.max_depth && stored < globals.max_light_vertices {
+    let usable = k + select(1u, 0u, VERTEX_MERGING) <= globals.max_depth;
+    if BDPT && !delta && usable && stored < globals.max_light_vertices {
         light_vertices[p * globals.max_light_vertices + stored] =
-            LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, 0u);
+            LightVertex(si.p, si.material, si.ng, k, si.ns, path.dvcm, wo, path.dvc, path.beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, path.dvm);
         vertex_count[p] = stored + 1u;
     }
     var rng = path.rng;
-    if !delta && k <= globals.max_depth {
+    if (!BDPT || VERTEX_CONNECTION) && !delta && k <= globals.max_depth {
         var u_lens = vec2f(0.5);
         if THIN_LENS {
             u_lens = rng_next2(&rng);
@@ -64,7 +66,7 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     if BDPT {
         let pdf_rev = bsdf_pdf(m, w_cam, wo, si.ng, si.ns);
         let camera_pdf_a = camera_pdf_w(ch.cos_theta) * abs(dot(si.ng, w_cam)) / r2;
-        let w_light = mis(camera_pdf_a / globals.light_paths) * (path.dvcm + path.dvc * mis(pdf_rev));
+        let w_light = mis(camera_pdf_a / globals.light_paths) * (merge_params().vm_weight + path.dvcm + path.dvc * mis(pdf_rev));
         w = mis_weight(w_light, 0.0);
     }
     let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;

@@ -77,6 +77,13 @@ pub struct SettingsArgs {
     /// or `cache` (to N_c vertices drawn from all light subpaths of the batch).
     #[arg(long, value_enum, default_value_t = Connections::Paired)]
     pub connections: Connections,
+    /// Vertex merging's initial radius in scene units (vcm, ppm) [default: 0.003 × the radius
+    /// of the scene's bounding sphere].
+    #[arg(long)]
+    pub radius: Option<f32>,
+    /// The merge radius of iteration i is r₀ · i^((α − 1)/2) (vcm, ppm).
+    #[arg(long, default_value_t = 0.75)]
+    pub radius_alpha: f32,
 }
 
 impl SettingsArgs {
@@ -90,6 +97,14 @@ impl SettingsArgs {
         }
         if self.batch == Some(0) {
             bail!("--batch must be at least 1");
+        }
+        if let Some(r) = self.radius {
+            if !(r.is_finite() && r >= 0.0) {
+                bail!("--radius {r}: the merge radius must be a finite length ≥ 0 (0 turns merging off)");
+            }
+        }
+        if !(self.radius_alpha > 0.0 && self.radius_alpha <= 1.0) {
+            bail!("--radius-alpha {}: α must be in (0, 1] (1 keeps the radius fixed: biased, not consistent)", self.radius_alpha);
         }
         Ok(RenderSettings {
             width,
@@ -107,6 +122,8 @@ impl SettingsArgs {
             count_traversal: false,
             sample_offset: 0,
             aovs: false,
+            radius: self.radius,
+            radius_alpha: self.radius_alpha,
         })
     }
 }
@@ -263,7 +280,7 @@ fn render(a: RenderArgs) -> Result<()> {
     }
     if let Some(dir) = &a.strategies {
         if settings.integrator == Integrator::Pt {
-            bail!("--strategies needs --integrator lt or bdpt (path tracing has one strategy per depth)");
+            bail!("--strategies needs --integrator lt, bdpt, vcm or ppm (path tracing has one strategy per depth)");
         }
         let one_file = dir.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr"));
         if !one_file && !dir.is_dir() {
@@ -366,18 +383,18 @@ fn render(a: RenderArgs) -> Result<()> {
         if dir.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr")) {
             // One file: the combined image, then a layer per strategy and weighting.
             let mut channels = rgb_channels("", &film.mean(), ["R", "G", "B"]);
-            for ((s, t), weighted, unweighted) in &images {
-                channels.extend(rgb_channels(&format!("s{s}_t{t}_weighted"), &weighted.mean(), ["R", "G", "B"]));
-                channels.extend(rgb_channels(&format!("s{s}_t{t}_unweighted"), &unweighted.mean(), ["R", "G", "B"]));
+            for (st, weighted, unweighted) in &images {
+                channels.extend(rgb_channels(&format!("{}_weighted", st.name()), &weighted.mean(), ["R", "G", "B"]));
+                channels.extend(rgb_channels(&format!("{}_unweighted", st.name()), &unweighted.mean(), ["R", "G", "B"]));
             }
             crate::film::exr_io::write_exr(dir, film.width, film.height, channels, &meta)?;
         } else {
-            for ((s, t), weighted, unweighted) in images {
+            for (st, weighted, unweighted) in images {
                 for (kind, f) in [("weighted", weighted), ("unweighted", unweighted)] {
                     let mut m = meta.clone();
-                    m.insert("strategy".into(), format!("s={s} t={t} {kind}"));
+                    m.insert("strategy".into(), format!("{}s={} t={} {kind}", if st.merge { "merge " } else { "" }, st.s, st.t));
                     let channels = rgb_channels("", &f.mean(), ["R", "G", "B"]);
-                    crate::film::exr_io::write_exr(&dir.join(format!("s{s}_t{t}_{kind}.exr")), film.width, film.height, channels, &m)?;
+                    crate::film::exr_io::write_exr(&dir.join(format!("{}_{kind}.exr", st.name())), film.width, film.height, channels, &m)?;
                 }
             }
         }

@@ -21,6 +21,24 @@ pub enum Integrator {
     Lt,
     /// Bidirectional path tracing: every (s, t) strategy, combined by MIS.
     Bdpt,
+    /// Vertex connection and merging (Georgiev et al. 2012): BDPT's strategies and photon
+    /// density estimation at every camera vertex, combined by MIS.
+    Vcm,
+    /// Progressive photon mapping (merging only, at the first non-specular camera vertex), the
+    /// radius shrinking as VCM's: for comparison.
+    Ppm,
+}
+
+impl Integrator {
+    /// Traces light subpaths, stores their vertices and traces camera subpaths against them.
+    pub fn bidirectional_camera(self) -> bool {
+        matches!(self, Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm)
+    }
+
+    /// Merges camera vertices with the light vertices near them (photon density estimation).
+    pub fn merges(self) -> bool {
+        matches!(self, Integrator::Vcm | Integrator::Ppm)
+    }
 }
 
 impl fmt::Display for Integrator {
@@ -29,6 +47,8 @@ impl fmt::Display for Integrator {
             Integrator::Pt => "pt",
             Integrator::Lt => "lt",
             Integrator::Bdpt => "bdpt",
+            Integrator::Vcm => "vcm",
+            Integrator::Ppm => "ppm",
         })
     }
 }
@@ -49,19 +69,57 @@ impl fmt::Display for MisHeuristic {
     }
 }
 
-/// Number of (s, t) strategies with s + t − 2 ≤ depth (s = 0 … d + 1 at each depth d).
+/// Number of (s, t) connection strategies with s + t − 2 ≤ depth (s = 0 … d + 1 at each depth d).
 pub fn strategy_count(depth: u32) -> u32 {
     (0..=depth).map(|d| d + 2).sum()
 }
 
-/// (s, t) of strategy image `k` (the inverse of `strategy_index` in shaders/splat.wgsl).
-pub fn strategy_of(k: u32) -> (u32, u32) {
+/// Number of merging strategies with s + t − 2 ≤ depth (s = 1 … d at each depth d ≥ 1).
+pub fn merge_strategy_count(depth: u32) -> u32 {
+    depth * (depth + 1) / 2
+}
+
+/// One strategy of the strategy images. A connection (s, t) joins s light subpath vertices to t
+/// camera subpath vertices by an edge; a merge (s, t) ends the light subpath's s-th edge at the
+/// camera subpath's t-th vertex (a photon found there: s + t vertices, depth s + t − 2 as well).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Strategy {
+    pub s: u32,
+    pub t: u32,
+    pub merge: bool,
+}
+
+impl Strategy {
+    /// Path depth (scattering events) of the paths it samples.
+    pub fn depth(&self) -> u32 {
+        self.s + self.t - 2
+    }
+
+    /// File and layer name: `s1_t2` for a connection, `merge_s1_t2` for a merge.
+    pub fn name(&self) -> String {
+        format!("{}s{}_t{}", if self.merge { "merge_" } else { "" }, self.s, self.t)
+    }
+}
+
+/// Strategy image `k` (the inverse of `strategy_index` / `merge_index` in shaders/splat.wgsl):
+/// the connections up to `depth` first, then the merges.
+pub fn strategy_of(k: u32, depth: u32) -> Strategy {
+    let connections = strategy_count(depth);
+    if k >= connections {
+        let m = k - connections;
+        let mut d = 1;
+        while d * (d + 1) / 2 <= m {
+            d += 1;
+        }
+        let s = m - (d - 1) * d / 2 + 1;
+        return Strategy { s, t: d + 2 - s, merge: true };
+    }
     let mut d = 0;
     while (d + 1) * (d + 4) / 2 <= k {
         d += 1;
     }
     let s = k - d * (d + 3) / 2;
-    (s, d + 2 - s)
+    Strategy { s, t: d + 2 - s, merge: false }
 }
 
 /// How BDPT's camera vertices find light vertices to connect to (s ≥ 2).
@@ -109,6 +167,11 @@ pub struct RenderSettings {
     pub sample_offset: u32,
     /// Also accumulate first-hit albedo, normal and depth per pixel (`aov` stage).
     pub aovs: bool,
+    /// Vertex merging's initial radius r₀ in scene units (VCM, PPM); `None`: 0.003 × the
+    /// radius of the scene's bounding sphere (SmallVCM's default).
+    pub radius: Option<f32>,
+    /// The radius of iteration i is r₀ · i^((α − 1)/2) (Knaus & Zwicker 2011; α = 0.75).
+    pub radius_alpha: f32,
     /// Build the stages with traversal counters (node visits, triangle tests: `Stats`).
     pub count_traversal: bool,
 }
@@ -131,6 +194,8 @@ impl Default for RenderSettings {
             sample_offset: 0,
             aovs: false,
             count_traversal: false,
+            radius: None,
+            radius_alpha: 0.75,
         }
     }
 }

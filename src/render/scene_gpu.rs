@@ -21,6 +21,8 @@ pub struct SceneGpu {
     pub wide_stack: u32,
     /// The radiance the scene's emitted power gives a white wall (see `splat_scale`).
     pub radiance_scale: f32,
+    /// Radius of the scene's bounding sphere (vertex merging's default radius is relative to it).
+    pub scene_radius: f32,
     /// Index of the environment light, and its map's size (0 × 0 without one).
     pub env_light: u32,
     pub env_size: (u32, u32),
@@ -392,6 +394,7 @@ impl SceneGpu {
             wide_depth: wide.depth,
             wide_stack: wide.stack_need,
             radiance_scale,
+            scene_radius: scene.bounding_sphere().1,
             env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, buffers })
     }
 

@@ -5,21 +5,25 @@
 //!   lt:   generate_light → { intersect → shade_light → advance → connect } × (D + 1) → splat
 //!   bdpt: generate_light → { intersect → shade_light → advance → connect } × (D + 1)
 //!         → [cache_light_vertices] → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
+//!   vcm, ppm: as bdpt, with vertex merging's grid built after the light subpaths:
+//!         … → [cache_light_vertices] → grid_count → grid_scan → grid_scatter → grid_sort → generate_camera → …
 //!
 //! (`splat` runs once per pass, after all batches.) Each stage is one Rust call and one WGSL
 //! entry point of the same name.
 
 use super::profiler::{Profiler, StageTimes};
 use super::scene_gpu::{bind_all, storage_layout, SceneGpu};
-use super::{strategy_count, strategy_of, Connections, Integrator, MisHeuristic, RenderSettings, Stats};
+use super::{merge_strategy_count, strategy_count, strategy_of, Connections, Integrator, MisHeuristic, RenderSettings, Stats, Strategy};
 use crate::film::Film;
-use crate::gpu::layout::{self, BatchParams, ConnectionRay, FilmPixel, Globals, Hit, LightVertex, PathState, ShadowRay, WORKGROUP};
+use crate::gpu::layout::{self, BatchParams, ConnectionRay, FilmPixel, Globals, Hit, LightVertex, PathState, ShadowRay, SubpathState, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
 use crate::scene::{Camera, Scene};
 use anyhow::{bail, Context, Result};
 use std::collections::HashMap;
 
 const PARAM_SLOTS: u32 = 64;
+/// Vertex merging's default initial radius, relative to the scene's bounding sphere (SmallVCM).
+pub const DEFAULT_RADIUS_FACTOR: f32 = 0.003;
 /// Paths a batch should hold at least, if the device allows (small images: several passes).
 const PATHS_IN_FLIGHT: u64 = 1 << 16;
 const MAX_PASSES_PER_BATCH: u64 = 256;
@@ -43,7 +47,28 @@ fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
             ("shade_camera", false),
             ("splat", false),
         ],
+        Integrator::Vcm | Integrator::Ppm => &[
+            ("generate_light", true),
+            ("intersect", false),
+            ("shade_light", false),
+            ("advance", true),
+            ("connect", false),
+            ("cache_light_vertices", false),
+            ("grid_count", false),
+            ("grid_scan", false),
+            ("grid_scatter", false),
+            ("grid_sort", false),
+            ("generate_camera", true),
+            ("shade_camera", false),
+            ("splat", false),
+        ],
     }
+}
+
+/// Buckets of vertex merging's hash grid for a batch of `b` light subpaths: a power of two near
+/// the batch size (SmallVCM sizes its table to the photon count), so a bucket holds few cells.
+fn merge_cells(b: u64) -> u32 {
+    b.next_power_of_two().clamp(1 << 12, 1 << 22) as u32
 }
 
 pub struct Renderer {
@@ -112,25 +137,33 @@ impl Renderer {
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
-        // m ≥ 1 with k + m ≤ D.
-        let max_lv = if integrator == Integrator::Bdpt { settings.max_depth.saturating_sub(1).max(1) } else { 1 };
+        // m ≥ 1 with k + m ≤ D; merged (VCM, PPM) with those with k + m ≤ D + 1.
+        let max_lv = match integrator {
+            _ if integrator.merges() => settings.max_depth.max(1),
+            Integrator::Bdpt => settings.max_depth.saturating_sub(1).max(1),
+            _ => 1,
+        };
         // Connection rays per path in one queue: one (t = 1, or NEE) plus one per light vertex;
         // light tracing's first queue also holds generate_light's s = 1, t = 1 rays.
         let rays_per_path = match integrator {
             Integrator::Pt => 1,
             Integrator::Lt => 2,
-            Integrator::Bdpt => 1 + max_lv as u64,
+            Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => 1 + max_lv as u64,
         };
         let shadow_size = if bidirectional { std::mem::size_of::<ConnectionRay>() } else { std::mem::size_of::<ShadowRay>() } as u64;
         // Batch: the whole image if it fits the device, else chunks of it.
-        let per_path = std::mem::size_of::<PathState>() as u64;
+        let per_path = if bidirectional { std::mem::size_of::<SubpathState>() } else { std::mem::size_of::<PathState>() } as u64;
         let lv_size = std::mem::size_of::<LightVertex>() as u64;
         let mut device_cap = (max_binding / per_path)
             .min(max_binding / (shadow_size * rays_per_path))
             .min(gpu.limits.max_compute_workgroups_per_dimension as u64 * WORKGROUP as u64)
             .min(1 << 21);
-        if integrator == Integrator::Bdpt {
+        if integrator.bidirectional_camera() {
             device_cap = device_cap.min(max_binding / (lv_size * max_lv as u64));
+        }
+        if integrator.merges() {
+            // The merge grid: 2H + 1 cell words and one index per light vertex.
+            device_cap = device_cap.min((max_binding / 4 - 2 * merge_cells(device_cap) as u64 - 1) / max_lv as u64);
         }
         // Small images carry several whole passes per batch (enough paths to keep the device
         // busy); large ones split a pass into batches.
@@ -148,13 +181,16 @@ impl Renderer {
         let film = rw_buffer(&device, "film", film_bytes, none);
         let stats = rw_buffer(&device, "stats", layout::S_COUNT as u64 * 4, none);
         let args = rw_buffer(&device, "dispatch args", 8 * 4, wgpu::BufferUsages::INDIRECT);
-        let lv_count = if integrator == Integrator::Bdpt { b * max_lv as u64 } else { 1 };
+        let lv_count = if integrator.bidirectional_camera() { b * max_lv as u64 } else { 1 };
+        let cells = merge_cells(b);
+        let grid_words = if integrator.merges() { 2 * cells as u64 + 1 + lv_count } else { 1 };
+        let merge_grid = rw_buffer(&device, "merge grid", grid_words * 4, none);
         let light_vertices = rw_buffer(&device, "light vertices", lv_count * lv_size, none);
         let vertex_count = rw_buffer(&device, "light vertex counts", b * 4, none);
         let vertex_offsets = rw_buffer(&device, "light vertex cache offsets", (b + 1) * 4, none);
         let splat_buf = rw_buffer(&device, "splat", if bidirectional { max_passes * pixels * 24 } else { 16 }, none);
         let strategy_depth = settings.strategy_depth.filter(|_| bidirectional);
-        let strategy_images = strategy_depth.map(strategy_count).unwrap_or(0);
+        let strategy_images = strategy_depth.map(|d| strategy_count(d) + if integrator.merges() { merge_strategy_count(d) } else { 0 }).unwrap_or(0);
         let strategy_bytes = strategy_images as u64 * 2 * max_passes * pixels * 24;
         if strategy_bytes > max_binding {
             bail!(
@@ -169,13 +205,13 @@ impl Renderer {
         if strategy_images as u64 * 2 * film_bytes > max_binding {
             bail!("strategy images up to depth {} need more than this device's storage binding limit of {} MiB", strategy_depth.unwrap_or(0), max_binding >> 20);
         }
-        for (what, bytes) in [("light vertices", lv_count * lv_size), ("connection rays", b * rays_per_path * shadow_size)] {
+        for (what, bytes) in [("light vertices", lv_count * lv_size), ("connection rays", b * rays_per_path * shadow_size), ("the merge grid", grid_words * 4)] {
             if bytes > max_binding {
                 bail!("{what} need {} MiB per batch, over this device's storage binding limit of {} MiB", bytes >> 20, max_binding >> 20);
             }
         }
 
-        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 14 } else { 8 }, false);
+        let wave_layout = storage_layout(&device, "wavefront", if bidirectional { 15 } else { 8 }, false);
         let control_layout = storage_layout(&device, "control", 1, false);
         let batch_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("batch"),
@@ -193,7 +229,7 @@ impl Renderer {
         let wave = |qa: &wgpu::Buffer, qb: &wgpu::Buffer| {
             let mut all = vec![&paths, &hits, qa, qb, &shadow, &counters, &film, &stats];
             if bidirectional {
-                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies, &strategy_film, &vertex_offsets]);
+                all.extend([&light_vertices, &vertex_count, &splat_buf, &strategies, &strategy_film, &vertex_offsets, &merge_grid]);
             }
             bind_all(&device, "wavefront", &wave_layout, &all)
         };
@@ -232,8 +268,10 @@ impl Renderer {
         });
         let mut overrides = scene.overrides();
         overrides.push(("MIS_POWER", if settings.mis == MisHeuristic::Power { 1.0 } else { 0.0 }));
-        overrides.push(("BDPT", if integrator == Integrator::Bdpt { 1.0 } else { 0.0 }));
-        let cache = integrator == Integrator::Bdpt && settings.connections == Connections::Cache;
+        overrides.push(("BDPT", if integrator.bidirectional_camera() { 1.0 } else { 0.0 }));
+        overrides.push(("VERTEX_MERGING", if integrator.merges() { 1.0 } else { 0.0 }));
+        overrides.push(("VERTEX_CONNECTION", if integrator == Integrator::Ppm { 0.0 } else { 1.0 }));
+        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
@@ -245,7 +283,7 @@ impl Renderer {
             mods.extend(&feature_modules);
             mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
-                mods.extend(["mis", "splat", "connection"]);
+                mods.extend(["mis", "splat", "connection", if integrator.merges() { "merging" } else { "merging_none" }]);
             }
             let path = format!("stages/{name}");
             mods.push(&path);
@@ -327,6 +365,9 @@ impl Renderer {
             max_passes: max_passes as u32,
             strategy_depth: strategy_depth.unwrap_or(u32::MAX),
             splat_scale: splat_scale(scene.radiance_scale),
+            merge_radius: settings.radius.unwrap_or(DEFAULT_RADIUS_FACTOR * scene.scene_radius),
+            radius_alpha: settings.radius_alpha,
+            merge_cells: cells,
             ..Default::default()
         };
         let mut r = Renderer {
@@ -420,10 +461,16 @@ impl Renderer {
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
             }
             Integrator::Lt => self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect"),
-            Integrator::Bdpt => {
+            Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => {
                 self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect");
-                if self.settings.connections == Connections::Cache {
+                if self.pipelines.contains_key("cache_light_vertices") {
                     self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
+                }
+                if self.settings.integrator.merges() {
+                    self.stage(enc, "grid_count", 0, params_offset, Dispatch::Direct(groups));
+                    self.stage(enc, "grid_scan", 0, params_offset, Dispatch::Direct(1));
+                    self.stage(enc, "grid_scatter", 0, params_offset, Dispatch::Direct(groups));
+                    self.stage(enc, "grid_sort", 0, params_offset, Dispatch::Direct(self.globals.merge_cells.div_ceil(WORKGROUP)));
                 }
                 self.subpaths(enc, pending, params_offset, groups, "generate_camera", "shade_camera", "connect");
             }
@@ -621,9 +668,9 @@ impl Renderer {
         })
     }
 
-    /// The image of every (s, t) strategy kept (`strategy_depth`): ((s, t), MIS-weighted,
+    /// The image of every strategy kept (`strategy_depth`): (strategy, MIS-weighted,
     /// unweighted), each a film of the strategy's estimate of the pixel measurement.
-    pub fn strategy_images(&self) -> Result<Vec<((u32, u32), Film, Film)>> {
+    pub fn strategy_images(&self) -> Result<Vec<(Strategy, Film, Film)>> {
         if self.strategy_images == 0 {
             return Ok(Vec::new());
         }
@@ -631,7 +678,19 @@ impl Renderer {
         let px: Vec<FilmPixel> = readback::read(&self.device, &self.queue, &self.strategy_film, self.strategy_images as usize * 2 * n)?;
         let (w, h, spp) = (self.settings.width, self.settings.height, self.samples);
         let film = |k: usize| Film::from_sums(w, h, spp, &px[k * n..(k + 1) * n]);
-        Ok((0..self.strategy_images).map(|k| (strategy_of(k), film(2 * k as usize), film(2 * k as usize + 1))).collect())
+        let depth = self.globals.strategy_depth;
+        Ok((0..self.strategy_images).map(|k| (strategy_of(k, depth), film(2 * k as usize), film(2 * k as usize + 1))).collect())
+    }
+
+    /// Vertex merging's (iteration, radius) for the next batch (VCM, PPM): r₀ · i^((α − 1)/2),
+    /// as `merge_params` in shaders/mis.wgsl computes it.
+    pub fn merge_radius(&self) -> Option<(u32, f32)> {
+        if !self.settings.integrator.merges() {
+            return None;
+        }
+        let i = self.settings.sample_offset + self.samples + 1;
+        let g = &self.globals;
+        Some((i, g.merge_radius * (i as f32).powf(0.5 * (g.radius_alpha - 1.0))))
     }
 
     /// Moves the camera (same pipelines) and restarts accumulation.

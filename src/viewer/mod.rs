@@ -128,7 +128,7 @@ impl App {
             integrator: self.state.integrator,
             max_depth: self.state.max_depth,
             mis: self.state.mis,
-            strategy_depth: (self.state.integrator == Integrator::Bdpt).then_some(2),
+            strategy_depth: self.state.integrator.bidirectional_camera().then_some(2),
             ..self.base.clone()
         }
     }
@@ -396,12 +396,15 @@ fn ui_panel(ui: &mut egui::Ui, s: &ViewerState, r: &Running, actions: &mut Vec<A
         ui.label(format!("{} spp   {:.1} s", spp, r.render_seconds));
         ui.label(format!("{} samples/s", crate::cli::si(px * spp as f64 / r.render_seconds.max(1e-9))));
         ui.label(format!("{}×{}   {}", h[0].settings.width, h[0].settings.height, s.integrator));
+        if let Some((iteration, radius)) = h[0].merge_radius() {
+            ui.label(format!("merge radius {radius:.3e} (iteration {iteration})"));
+        }
         ui.label(format!("elapsed {:.0} s", r.started.elapsed().as_secs_f64()));
         ui.label(r.gpu.info.name.to_string());
         ui.separator();
         let mut integrator = s.integrator;
         egui::ComboBox::from_label("integrator").selected_text(integrator.to_string()).show_ui(ui, |ui| {
-            for i in [Integrator::Pt, Integrator::Lt, Integrator::Bdpt] {
+            for i in [Integrator::Pt, Integrator::Lt, Integrator::Bdpt, Integrator::Vcm, Integrator::Ppm] {
                 ui.selectable_value(&mut integrator, i, i.to_string());
             }
         });
@@ -429,8 +432,8 @@ fn ui_panel(ui: &mut egui::Ui, s: &ViewerState, r: &Running, actions: &mut Vec<A
             let name = |v: Option<(usize, bool)>| match v {
                 None => "combined".to_string(),
                 Some((image, w)) => {
-                    let (a, b) = strategy_of(image as u32 / 2);
-                    format!("s={a} t={b} {}", if w { "weighted" } else { "unweighted" })
+                    let st = strategy_of(image as u32 / 2, 2);
+                    format!("{}s={} t={} {}", if st.merge { "merge " } else { "" }, st.s, st.t, if w { "weighted" } else { "unweighted" })
                 }
             };
             egui::ComboBox::from_label("strategy").selected_text(name(st)).show_ui(ui, |ui| {

@@ -1,0 +1,124 @@
+//! Vertex connection and merging (VCM) and progressive photon mapping (PPM): with merging off
+//! VCM is BDPT bit for bit; on a scene BDPT renders fully both agree with BDPT (t-tests over
+//! independent renders: merges correlate the pixels and passes of one batch, so per-pixel sample
+//! variances would understate the error); VCM's strategy images (merges included) sum to the
+//! image; both are deterministic.
+
+mod common;
+
+use duality::film::Film;
+use duality::render::{Integrator, RenderSettings, Renderer};
+use duality::scene::Scene;
+
+fn settings(integrator: Integrator, w: u32, h: u32, depth: u32, seed: u32) -> RenderSettings {
+    // One pass per batch: every iteration has its own light subpaths, radius and grid.
+    RenderSettings { width: w, height: h, integrator, max_depth: depth, seed, batch_size: Some(w * h), ..Default::default() }
+}
+
+fn render(scene: &Scene, s: RenderSettings, spp: u32) -> Film {
+    // One device for the file's many small renders (never dropped: a static).
+    static GPU: std::sync::OnceLock<duality::gpu::Gpu> = std::sync::OnceLock::new();
+    let (f, stats) = common::render(GPU.get_or_init(common::gpu), scene, s, spp);
+    common::assert_finite(&f, &stats);
+    assert_eq!(stats.overflows, 0);
+    f
+}
+
+/// Mean of channel c over the pixels `inside` picks.
+fn region_mean(f: &Film, c: usize, inside: &dyn Fn(u32, u32) -> bool) -> f64 {
+    common::mean_and_sigma(f, c, inside).0
+}
+
+/// Two-sided Student t critical value for `dof` degrees of freedom at tail probability p
+/// (Cornish–Fisher expansion about the normal quantile; within 1 % for dof ≥ 10).
+fn t_quantile(p: f64, dof: f64) -> f64 {
+    let z = common::normal_quantile(p);
+    let (z3, z5, z7) = (z.powi(3), z.powi(5), z.powi(7));
+    z + (z3 + z) / (4.0 * dof) + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * dof * dof) + (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * dof.powi(3))
+}
+
+/// Independent renders (seeds) of `integrator` against a reference mean per region and channel:
+/// a one-sample t-test on the per-render means, the reference's own standard error added.
+fn assert_agrees(what: &str, runs: &[Film], reference: &Film, regions: &[(&str, &dyn Fn(u32, u32) -> bool)], tests: f64) {
+    let k = runs.len() as f64;
+    let t_crit = t_quantile(1e-3 / tests, k - 1.0);
+    for (name, inside) in regions {
+        for c in 0..3 {
+            let means: Vec<f64> = runs.iter().map(|f| region_mean(f, c, inside)).collect();
+            let m = means.iter().sum::<f64>() / k;
+            let var = means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (k - 1.0);
+            let (r, r_sigma) = common::mean_and_sigma(reference, c, inside);
+            let sd = (var / k + r_sigma * r_sigma).sqrt().max(1e-6 * r.abs());
+            let t = (m - r) / sd;
+            assert!(t.abs() < t_crit, "{what}, {name}, channel {c}: {m:.5} vs reference {r:.5}, t = {t:.2} (bound {t_crit:.2})");
+        }
+    }
+}
+
+#[test]
+fn merging_off_is_bdpt_bit_for_bit() {
+    // Radius 0: no merges and η_VCM = 0, so every MIS weight is BDPT's own. (Through the light
+    // vertex cache the images differ: VCM also stores the vertices at depth D, which only merges
+    // use, and the cache draws among all stored vertices.)
+    let scene = common::cornell_box();
+    let s = RenderSettings { width: 16, height: 16, max_depth: 5, ..Default::default() };
+    let bdpt = render(&scene, RenderSettings { integrator: Integrator::Bdpt, ..s.clone() }, 64);
+    let vcm = render(&scene, RenderSettings { integrator: Integrator::Vcm, radius: Some(0.0), ..s }, 64);
+    assert_eq!(bdpt.sum, vcm.sum, "VCM with merging off differs from BDPT");
+    assert_eq!(bdpt.sum_sq, vcm.sum_sq);
+}
+
+#[test]
+fn vcm_and_ppm_are_deterministic() {
+    let scene = common::cornell_box();
+    for integrator in [Integrator::Vcm, Integrator::Ppm] {
+        let s = RenderSettings { width: 16, height: 16, integrator, max_depth: 5, radius: Some(0.02), ..Default::default() };
+        let a = render(&scene, s.clone(), 32);
+        let b = render(&scene, s, 32);
+        assert_eq!(a.sum, b.sum, "{integrator}: two renders differ");
+        assert_eq!(a.sum_sq, b.sum_sq);
+    }
+}
+
+#[test]
+fn vcm_strategy_images_with_merges_sum_to_the_image() {
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    let s = RenderSettings { width: 16, height: 16, integrator: Integrator::Vcm, max_depth: 3, strategy_depth: Some(3), radius: Some(0.02), ..Default::default() };
+    let mut r = Renderer::new(&gpu, &scene, s).unwrap();
+    r.render_samples(64);
+    r.wait().unwrap();
+    let film = r.film().unwrap();
+    let images = r.strategy_images().unwrap();
+    // 2 + 3 + 4 + 5 connections, 1 + 2 + 3 merges.
+    assert_eq!(images.len(), 14 + 6);
+    let merges: Vec<_> = images.iter().filter(|(st, _, _)| st.merge).collect();
+    assert_eq!(merges.iter().map(|(st, _, _)| (st.s, st.t)).collect::<Vec<_>>(), vec![(1, 2), (1, 3), (2, 2), (1, 4), (2, 3), (3, 2)]);
+    for (st, w, _) in &merges {
+        assert!(w.mean().iter().any(|v| v.max_element() > 0.0), "merge {} carries no light", st.name());
+    }
+    for (i, c) in film.mean().iter().enumerate() {
+        let sum: glam::Vec3 = images.iter().map(|(_, w, _)| w.mean()[i]).sum();
+        let err = (sum - *c).abs().max_element();
+        assert!(err <= 1e-4 * c.max_element() + 1e-6, "pixel {i}: Σ weighted {sum} vs combined {c}");
+    }
+}
+
+#[test]
+fn vcm_and_ppm_agree_with_bdpt_on_the_cornell_box() {
+    let scene = common::cornell_box();
+    let (w, h) = (24, 24);
+    let reference = render(&scene, settings(Integrator::Bdpt, w, h, 5, 1), 1024);
+    let regions: [(&str, &dyn Fn(u32, u32) -> bool); 5] = [
+        ("whole image", &|_, _| true),
+        ("top left", &|x, y| x < 12 && y < 12),
+        ("top right", &|x, y| x >= 12 && y < 12),
+        ("bottom left", &|x, y| x < 12 && y >= 12),
+        ("bottom right", &|x, y| x >= 12 && y >= 12),
+    ];
+    for integrator in [Integrator::Vcm, Integrator::Ppm] {
+        let runs: Vec<Film> = (0..10).map(|k| render(&scene, RenderSettings { radius: Some(0.01), ..settings(integrator, w, h, 5, 100 + k) }, 32)).collect();
+        assert_agrees(&format!("{integrator} vs BDPT"), &runs, &reference, &regions, 2.0 * 5.0 * 3.0);
+    }
+}
+
