@@ -49,7 +49,7 @@ fn every_stage_validates() {
                     continue; // the merge grid's stages exist only with merging
                 }
                 if bindings == "bindings_bdpt" {
-                    mods.extend(["mis", "splat", "connection", merging]);
+                    mods.extend(["mis", "splat", "connection", "scan", merging]);
                 }
                 mods.push(&path);
                 let src = shader::compose(&mods);

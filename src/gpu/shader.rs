@@ -41,6 +41,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "mis",
     "splat",
     "connection",
+    "scan",
     "merging",
     "merging_none",
     "stages/generate",

@@ -283,7 +283,7 @@ impl Renderer {
             mods.extend(&feature_modules);
             mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
-                mods.extend(["mis", "splat", "connection", if integrator.merges() { "merging" } else { "merging_none" }]);
+                mods.extend(["mis", "splat", "connection", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
             }
             let path = format!("stages/{name}");
             mods.push(&path);
