@@ -390,9 +390,10 @@ def mirror_caustic(area=False):
     mirror = b.pbr_material("mirror", (0.95, 0.95, 0.95), 1.0, 0.0)
     b.mesh("plane", [[(-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3)]], white)
     b.sphere("sphere", (0.0, 0.5, 0.0), 0.5, glass, 32, 64)
-    # A vertical mirror behind the sphere, facing the camera (+z).
-    b.mesh("mirror", [[(-1.6, 0.0, -1.3), (1.6, 0.0, -1.3), (1.6, 2.0, -1.3), (-1.6, 2.0, -1.3)]], mirror)
-    pos, intensity = (0.3, 2.2, 0.9), 8.0
+    # A vertical mirror to the left of the sphere, facing +x; the light is on the right, so the
+    # caustic falls between sphere and mirror and the mirror shows it beside the sphere's image.
+    b.mesh("mirror", [[(-1.3, 0.0, -2.0), (-1.3, 0.0, 1.5), (-1.3, 1.6, 1.5), (-1.3, 1.6, -2.0)]], mirror)
+    pos, intensity = (0.9, 2.0, 0.2), 8.0
     if area:
         s = 0.1
         le = intensity / (4 * s * s)
@@ -401,7 +402,7 @@ def mirror_caustic(area=False):
         b.mesh("light", [[(x - s, y, z - s), (x + s, y, z - s), (x + s, y, z + s), (x - s, y, z + s)]], light)
     else:
         b.point_light("point", pos, (1.0, 1.0, 1.0), intensity)
-    b.camera("camera", (0.0, 1.3, 3.4), (0.0, 0.6, 0.0), 40.0)
+    b.camera("camera", (1.6, 1.3, 3.2), (-0.7, 0.3, -0.3), 40.0)
     b.write("mirror-caustic-area" if area else "mirror-caustic")
 
 

@@ -1,8 +1,10 @@
 //! Vertex connection and merging (VCM) and progressive photon mapping (PPM): with merging off
 //! VCM is BDPT bit for bit; on a scene BDPT renders fully both agree with BDPT (t-tests over
 //! independent renders: merges correlate the pixels and passes of one batch, so per-pixel sample
-//! variances would understate the error); VCM's strategy images (merges included) sum to the
-//! image; both are deterministic.
+//! variances would understate the error); on the mirror-reflected caustic (L S S D S E), which
+//! no (s, t) connection samples under a point light, VCM finds what BDPT misses and agrees with a
+//! path-traced reference under a small area light; VCM's strategy images (merges included) sum
+//! to the image; both are deterministic.
 
 mod common;
 
@@ -122,3 +124,38 @@ fn vcm_and_ppm_agree_with_bdpt_on_the_cornell_box() {
     }
 }
 
+
+/// Pixels of the mirror-caustic scenes' view where the mirror shows the caustic.
+fn reflected_caustic(w: u32, h: u32) -> impl Fn(u32, u32) -> bool {
+    move |x, y| {
+        let (u, v) = ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64);
+        (0.12..0.28).contains(&u) && (0.46..0.60).contains(&v)
+    }
+}
+
+#[test]
+fn the_mirror_reflected_caustic_needs_merging() {
+    let (w, h) = (24, 18);
+    let region = reflected_caustic(w, h);
+    let vcm_runs = |scene: &Scene, seed0: u32, spp: u32| -> Vec<Film> {
+        (0..8u32).map(|k| render(scene, RenderSettings { radius: Some(0.05), ..settings(Integrator::Vcm, w, h, 5, seed0 + k) }, spp)).collect()
+    };
+    // Under a point light no (s, t) connection reaches L S S D S E: BDPT's mirror shows no
+    // caustic, VCM's does.
+    let point = common::load("scenes/mirror-caustic/mirror-caustic.gltf");
+    let bdpt = render(&point, settings(Integrator::Bdpt, w, h, 5, 1), 256);
+    let vcm = vcm_runs(&point, 10, 64);
+    for c in 0..3 {
+        let v: Vec<f64> = vcm.iter().map(|f| region_mean(f, c, &region)).collect();
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() as f64 - 1.0) / v.len() as f64).sqrt();
+        let (b, b_sigma) = common::mean_and_sigma(&bdpt, c, &region);
+        assert!(m - b > 6.0 * (sd * sd + b_sigma * b_sigma).sqrt(), "channel {c}: the mirror shows {m:.5} with VCM, {b:.5} with BDPT: no reflected caustic");
+    }
+    // Under a small area light path tracing reaches it (slowly): VCM converges to its reference.
+    let area = common::load("scenes/mirror-caustic-area/mirror-caustic-area.gltf");
+    let reference = render(&area, settings(Integrator::Pt, w, h, 5, 2), 4096);
+    let vcm = vcm_runs(&area, 30, 64);
+    let regions: [(&str, &dyn Fn(u32, u32) -> bool); 1] = [("reflected caustic", &region)];
+    assert_agrees("VCM vs PT (area light)", &vcm, &reference, &regions, 3.0);
+}
