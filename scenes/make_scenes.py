@@ -357,6 +357,19 @@ def sun_courtyard():
     b.write("sun-courtyard")
 
 
+def point_or_small_light(b, pos, intensity, area):
+    """A point light, or (area=True) a 0.2 m quad facing down at its place, of the same power:
+    Le = I / A gives the same on-axis intensity."""
+    if area:
+        s = 0.1  # half size
+        le = intensity / (4 * s * s)
+        light = b.material("light", (0.0, 0.0, 0.0), emission=(le, le, le))
+        x, y, z = pos
+        b.mesh("light", [[(x - s, y, z - s), (x + s, y, z - s), (x + s, y, z + s), (x - s, y, z + s)]], light)
+    else:
+        b.point_light("point", pos, (1.0, 1.0, 1.0), intensity)
+
+
 def glass_sphere(area=False):
     """The seed's case: a glass sphere (ior 1.5) on a diffuse plane under a point light, seen by
     a pinhole camera. Path tracing misses the caustic, light tracing cannot show the sphere;
@@ -366,15 +379,7 @@ def glass_sphere(area=False):
     glass = b.glass_material("glass", ior=1.5)
     b.mesh("plane", [[(-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3)]], white)
     b.sphere("sphere", (0.0, 0.5, 0.0), 0.5, glass, 32, 64)
-    pos, intensity = (0.6, 2.2, 0.4), 8.0
-    if area:
-        s = 0.1  # half size: a 0.2 m quad, facing down; Le = I / A gives the same on-axis intensity
-        le = intensity / (4 * s * s)
-        light = b.material("light", (0.0, 0.0, 0.0), emission=(le, le, le))
-        x, y, z = pos
-        b.mesh("light", [[(x - s, y, z - s), (x + s, y, z - s), (x + s, y, z + s), (x - s, y, z + s)]], light)
-    else:
-        b.point_light("point", pos, (1.0, 1.0, 1.0), intensity)
+    point_or_small_light(b, (0.6, 2.2, 0.4), 8.0, area)
     b.camera("camera", (0.0, 1.6, 3.2), (0.0, 0.35, 0.0), 40.0)
     b.write("glass-sphere-area" if area else "glass-sphere")
 
@@ -393,15 +398,7 @@ def mirror_caustic(area=False):
     # A vertical mirror to the left of the sphere, facing +x; the light is on the right, so the
     # caustic falls between sphere and mirror and the mirror shows it beside the sphere's image.
     b.mesh("mirror", [[(-1.3, 0.0, -2.0), (-1.3, 0.0, 1.5), (-1.3, 1.6, 1.5), (-1.3, 1.6, -2.0)]], mirror)
-    pos, intensity = (0.9, 2.0, 0.2), 8.0
-    if area:
-        s = 0.1
-        le = intensity / (4 * s * s)
-        light = b.material("light", (0.0, 0.0, 0.0), emission=(le, le, le))
-        x, y, z = pos
-        b.mesh("light", [[(x - s, y, z - s), (x + s, y, z - s), (x + s, y, z + s), (x - s, y, z + s)]], light)
-    else:
-        b.point_light("point", pos, (1.0, 1.0, 1.0), intensity)
+    point_or_small_light(b, (0.9, 2.0, 0.2), 8.0, area)
     b.camera("camera", (1.6, 1.3, 3.2), (-0.7, 0.3, -0.3), 40.0)
     b.write("mirror-caustic-area" if area else "mirror-caustic")
 
