@@ -25,21 +25,13 @@ struct MergeParams {
     vm_norm: f32,
 }
 
-// Iteration i = the batch's first sample + 1, r_i = r₀ · i^((α − 1)/2) (Knaus & Zwicker 2011).
-// All subpaths of a batch share it, so the light and camera sides of each merge agree on η;
-// N_VM is the batch's light subpaths (every one is in its grid), N_VC = 1 (paired or cached
-// connections both connect each light subpath once in expectation).
+// The batch's iteration: r_i = r₀ · i^((α − 1)/2) and η_VCM, computed once per batch on the host
+// (`Renderer::batch_params`, where the formulas are).
 fn merge_params() -> MergeParams {
     if !VERTEX_MERGING {
         return MergeParams(0.0, 0.0, 0.0, 0.0);
     }
-    let i = f32(batch.sample_index) + 1.0;
-    let r = globals.merge_radius * pow(i, 0.5 * (globals.radius_alpha - 1.0));
-    let eta = PI * r * r * f32(batch.batch_size);
-    if !(eta > 0.0) || !(eta < F32_MAX) {
-        return MergeParams(0.0, 0.0, 0.0, 0.0);
-    }
-    return MergeParams(r, mis(eta), select(0.0, mis(1.0 / eta), VERTEX_CONNECTION), 1.0 / eta);
+    return MergeParams(batch.merge_radius, batch.vm_weight, batch.vc_weight, batch.vm_norm);
 }
 
 fn mis(x: f32) -> f32 {

@@ -141,12 +141,12 @@ struct Globals {
     // to a power of two), so the splats' resolution and range are relative to the scene's
     // brightness (src/render/wavefront.rs `splat_scale`).
     splat_scale: f32,
-    // Vertex merging (VCM, PPM): the first iteration's radius r₀ (scene units), the radius
-    // exponent α of r_i = r₀ · i^((α − 1)/2), and the hash grid's bucket count (a power of two).
-    merge_radius: f32,
-    radius_alpha: f32,
+    // Vertex merging (VCM, PPM): the hash grid's bucket count (a power of two); the radius is
+    // the batch's (BatchParams).
     merge_cells: u32,
-    pad: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
 // Per-batch parameters (uniform, dynamic offset: many batches in one submission).
@@ -156,6 +156,12 @@ struct BatchParams {
     sample_index: u32,
     // Whole passes in this batch (1 when the batch is part of one pass).
     passes: u32,
+    // Vertex merging's constants for this batch's iteration (MergeParams in mis.wgsl), computed
+    // once on the host (`Renderer::batch_params`); 0 without merging.
+    merge_radius: f32,
+    vm_weight: f32,
+    vc_weight: f32,
+    vm_norm: f32,
 }
 
 // One camera path of the wavefront (pbrt-v4's PixelSampleState + RayWorkItem).

@@ -159,3 +159,52 @@ fn the_mirror_reflected_caustic_needs_merging() {
     let regions: [(&str, &dyn Fn(u32, u32) -> bool); 1] = [("reflected caustic", &region)];
     assert_agrees("VCM vs PT (area light)", &vcm, &reference, &regions, 3.0);
 }
+
+/// relMSE of `f` against the reference `r` with the reference's own expected contribution
+/// removed: E[(x − R)²] = E[(x − μ)²] + Var R, Var R from R's per-pixel sample variance (a path
+/// traced reference: its samples are independent per pixel).
+fn rel_mse_unbiased(f: &Film, r: &Film) -> f64 {
+    let (rm, rv) = (r.mean(), r.sample_variance());
+    let ref_var = rm.iter().zip(&rv).map(|(m, v)| (0..3).map(|c| v[c] as f64 / r.spp as f64 / ((m[c] as f64).powi(2) + duality::metrics::REL_MSE_EPSILON)).sum::<f64>()).sum::<f64>();
+    duality::metrics::rel_mse(&f.mean(), &rm) - ref_var / (3.0 * rm.len() as f64)
+}
+
+#[test]
+fn vcm_is_consistent_its_error_falls_at_the_theorys_rate() {
+    // MSE(N) = Var/N + bias², and with r_i = r₀ · i^((α − 1)/2) a bias ∝ r² averages to
+    // ∝ N^(α − 1) over N iterations: the relMSE falls with a log-log slope between −1 (variance
+    // limited) and 2(α − 1) = −0.5 (bias limited). r₀ is large enough here (η ≈ 2 merges per
+    // pixel's worth of photons) that the bias shows: with the radius fixed (α = 1, measured
+    // −0.17 and −0.27 on two seeds) the error stalls at the bias, which the slope bound rejects.
+    let scene = common::cornell_box();
+    let (w, h) = (16, 16);
+    let reference = render(&scene, settings(Integrator::Pt, w, h, 5, 7), 4096);
+    let iterations = [16u32, 64, 256, 1024];
+    let errors = |alpha: f32, seed: u32| -> Vec<f64> {
+        static GPU: std::sync::OnceLock<duality::gpu::Gpu> = std::sync::OnceLock::new();
+        let s = RenderSettings { radius: Some(0.05), radius_alpha: alpha, ..settings(Integrator::Vcm, w, h, 5, seed) };
+        let mut r = Renderer::new(GPU.get_or_init(common::gpu), &scene, s).unwrap();
+        let mut done = 0;
+        iterations
+            .iter()
+            .map(|&n| {
+                r.render_samples(n - done);
+                done = n;
+                r.wait().unwrap();
+                let f = r.film().unwrap();
+                common::assert_finite(&f, &r.stats().unwrap());
+                rel_mse_unbiased(&f, &reference)
+            })
+            .collect()
+    };
+    let (a, b) = (errors(0.75, 101), errors(0.75, 102));
+    let shrinking: Vec<(f64, f64)> = iterations.iter().zip(a.iter().zip(&b)).map(|(&n, (x, y))| (n as f64, 0.5 * (x + y))).collect();
+    let slope = duality::metrics::log_log_slope(&shrinking);
+    assert!((-1.1..=-0.5).contains(&slope), "relMSE against iterations {shrinking:?}: slope {slope:.3}, theory [−1, −0.5]");
+    // Consistency is what the shrinking buys: at 1024 iterations the fixed radius's error is
+    // its bias (measured 11× the shrinking radius's).
+    let fixed = errors(1.0, 101);
+    let last = shrinking.last().unwrap().1;
+    eprintln!("relMSE against iterations: shrinking {shrinking:?} (slope {slope:.3}), fixed radius {fixed:?}");
+    assert!(last < 0.25 * fixed[3], "1024 iterations: relMSE {last:.3e} shrinking, {:.3e} with the radius fixed", fixed[3]);
+}

@@ -120,10 +120,10 @@ pub struct Globals {
     pub strategy_depth: u32,
     pub max_passes: u32,
     pub splat_scale: f32,
-    pub merge_radius: f32,
-    pub radius_alpha: f32,
     pub merge_cells: u32,
-    pub pad: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+    pub pad2: u32,
 }
 
 #[repr(C)]
@@ -133,6 +133,10 @@ pub struct BatchParams {
     pub batch_size: u32,
     pub sample_index: u32,
     pub passes: u32,
+    pub merge_radius: f32,
+    pub vm_weight: f32,
+    pub vc_weight: f32,
+    pub vm_norm: f32,
 }
 
 #[repr(C)]
@@ -336,10 +340,10 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
             [
                 cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, env_light,
                 env_width, env_height, light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
-                max_light_vertices, strategy_depth, max_passes, splat_scale, merge_radius, radius_alpha, merge_cells, pad
+                max_light_vertices, strategy_depth, max_passes, splat_scale, merge_cells, pad0, pad1, pad2
             ]
         ),
-        layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, passes]),
+        layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, passes, merge_radius, vm_weight, vc_weight, vm_norm]),
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
         layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, rr_norm, dvm, pad0, pad1, pad2]),

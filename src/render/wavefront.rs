@@ -99,6 +99,8 @@ pub struct Renderer {
     /// First-hit buffers (`aov` stage): pipeline, its group 1, the per-pixel sums.
     aov: Option<(wgpu::ComputePipeline, wgpu::BindGroup, wgpu::Buffer)>,
     globals: Globals,
+    /// Vertex merging's first radius r₀ (scene units).
+    merge_r0: f32,
     profiler: Option<Profiler>,
 }
 
@@ -365,8 +367,6 @@ impl Renderer {
             max_passes: max_passes as u32,
             strategy_depth: strategy_depth.unwrap_or(u32::MAX),
             splat_scale: splat_scale(scene.radiance_scale),
-            merge_radius: settings.radius.unwrap_or(DEFAULT_RADIUS_FACTOR * scene.scene_radius),
-            radius_alpha: settings.radius_alpha,
             merge_cells: cells,
             ..Default::default()
         };
@@ -374,6 +374,7 @@ impl Renderer {
             errors: gpu.errors.clone(),
             queue: gpu.queue.clone(),
             device,
+            merge_r0: settings.radius.unwrap_or(DEFAULT_RADIUS_FACTOR * scene.scene_radius),
             scene,
             settings,
             camera,
@@ -556,7 +557,7 @@ impl Renderer {
         let mut slot = 0;
         while left > 0 && slot < PARAM_SLOTS {
             let size = self.batch_size.min(pixels - self.cursor).min(left);
-            pending.push((slot, BatchParams { batch_start: self.cursor, batch_size: size, sample_index: self.settings.sample_offset + self.samples, passes: 1 }));
+            pending.push((slot, self.batch_params(self.cursor, size, 1)));
             let offset = slot * self.params_stride as u32;
             self.encode_batch(&mut enc, &mut pending, offset, size);
             slot += 1;
@@ -597,7 +598,7 @@ impl Renderer {
                 let slot = next_slot;
                 next_slot += 1;
                 offset = slot * self.params_stride as u32;
-                pending.push((slot, BatchParams { batch_start: start, batch_size: size, sample_index: self.settings.sample_offset + self.samples, passes }));
+                pending.push((slot, self.batch_params(start, size, passes)));
                 self.encode_batch(&mut enc, &mut pending, offset, size);
                 start += size;
                 if next_slot == PARAM_SLOTS && start < end {
@@ -682,15 +683,38 @@ impl Renderer {
         Ok((0..self.strategy_images).map(|k| (strategy_of(k, depth), film(2 * k as usize), film(2 * k as usize + 1))).collect())
     }
 
-    /// Vertex merging's (iteration, radius) for the next batch (VCM, PPM): r₀ · i^((α − 1)/2),
-    /// as `merge_params` in shaders/mis.wgsl computes it.
+    /// The parameters of the next batch: its paths, and vertex merging's constants for its
+    /// iteration i = sample index + 1 (every batch is one iteration with its own grid) [Georgiev
+    /// et al. 2012, tech. rep. §4.2]: r_i = r₀ · i^((α − 1)/2) (Knaus & Zwicker 2011),
+    /// η_VCM = π r² N_VM / N_VC with N_VM = the batch's light subpaths (all are in its grid) and
+    /// N_VC = 1 (paired or cached connections both connect each light subpath once in
+    /// expectation); MIS factors mis(η) and, with connections, mis(1/η); the density estimate's
+    /// 1/η. A radius that makes η 0 or infinite turns merging off.
+    fn batch_params(&self, batch_start: u32, batch_size: u32, passes: u32) -> BatchParams {
+        let sample_index = self.settings.sample_offset + self.samples;
+        let mut p = BatchParams { batch_start, batch_size, sample_index, passes, ..Default::default() };
+        if let Some((_, r)) = self.merge_radius() {
+            let eta = std::f64::consts::PI * (r as f64).powi(2) * batch_size as f64;
+            let mis = |x: f64| if self.settings.mis == MisHeuristic::Power { x * x } else { x };
+            let factors = [mis(eta), mis(1.0 / eta), 1.0 / eta].map(|x| x as f32);
+            if eta > 0.0 && factors.iter().all(|x| x.is_finite()) {
+                p.merge_radius = r;
+                p.vm_weight = factors[0];
+                p.vc_weight = if self.settings.integrator == Integrator::Ppm { 0.0 } else { factors[1] };
+                p.vm_norm = factors[2];
+            }
+        }
+        p
+    }
+
+    /// Vertex merging's (iteration, radius) for the next batch (VCM, PPM): r₀ · i^((α − 1)/2).
     pub fn merge_radius(&self) -> Option<(u32, f32)> {
         if !self.settings.integrator.merges() {
             return None;
         }
         let i = self.settings.sample_offset + self.samples + 1;
-        let g = &self.globals;
-        Some((i, g.merge_radius * (i as f32).powf(0.5 * (g.radius_alpha - 1.0))))
+        let exponent = 0.5 * (self.settings.radius_alpha as f64 - 1.0);
+        Some((i, (self.merge_r0 as f64 * (i as f64).powf(exponent)) as f32))
     }
 
     /// Moves the camera (same pipelines) and restarts accumulation.
