@@ -48,6 +48,66 @@ scene_block() { # name width height ref-seconds
   } >> "$md"
 }
 
+merge_block() { # name ref-integrator ref-seconds why
+  local name=$1 ri=$2 rt=$3 why=$4
+  local gltf=scenes/$name/$name.gltf
+  $D reference "$gltf" -o "$TMP/$name-ref.exr" --width 96 --height 72 --integrator "$ri" --time "$rt" --seed 1000 2>&1 | tail -1 > "$TMP/$name-ref.txt"
+  $D converge "$gltf" --reference "$TMP/$name-ref.exr" --width 96 --height 72 --integrators pt,bdpt,vcm \
+     --seconds "$SECONDS_PER_SERIES" --out "$TMP/$name" > "$TMP/$name-table.txt" 2>/dev/null
+  cp "$TMP/$name/convergence.png" "$OUT/$name-convergence.png"
+  cp "$TMP/$name/equal_time.png" "$OUT/$name-equal-time.png"
+  cp "$TMP/$name/convergence.csv" "$OUT/$name-convergence.csv"
+  {
+    echo "### $name"
+    echo
+    echo "Reference: $ri, $(sed 's/^reference [^ ]* //' "$TMP/$name-ref.txt"). $why"
+    echo
+    echo '```'
+    cat "$TMP/$name-table.txt"
+    echo '```'
+    echo
+    echo "![$name convergence](../$OUT/$name-convergence.png)"
+    echo "![$name equal time](../$OUT/$name-equal-time.png)"
+    echo
+  } >> "$md"
+}
+
+consistency_block() { # VCM's bias falls with iterations where connections sample everything
+  local gltf=scenes/cornell-box/cornell-box.gltf
+  local args="--width 32 --height 32 --batch 1024 --radius 0.01"
+  $D reference "$gltf" -o "$TMP/consistency-ref.exr" $args --integrator bdpt --spp 16384 --seed 1000 2>&1 | tail -1 > "$TMP/consistency-ref.txt"
+  $D converge "$gltf" --reference "$TMP/consistency-ref.exr" $args --integrators vcm,bdpt --max-spp 1024 \
+     --seconds 600 --out "$TMP/consistency" > /dev/null 2>&1
+  {
+    echo "### Consistency on the Cornell box (no S D S paths)"
+    echo
+    echo "32×32, one pass per batch (\`--batch 1024\`: each sample is an iteration), VCM with"
+    echo "\`--radius 0.01\` (α = 0.75) against a 16 384-spp BDPT reference $(sed 's/^reference [^ ]* //' "$TMP/consistency-ref.txt")."
+    echo "relMSE against iterations (\`duality converge --integrators vcm,bdpt --max-spp 1024\`):"
+    echo
+    python3 - "$TMP/consistency/convergence.csv" <<'PY'
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+keep = [8, 32, 128, 512, 1024]
+print("| iterations | " + " | ".join(map(str, keep)) + " | log-log slope |")
+print("| --- |" + " --- |" * (len(keep) + 1))
+for series in ("vcm", "bdpt"):
+    pts = {int(r["spp"]): float(r["rel_mse"]) for r in rows if r["series"] == series}
+    xs = [(math.log(n), math.log(pts[n])) for n in keep if n in pts and pts[n] > 0]
+    mx, my = sum(x for x, _ in xs) / len(xs), sum(y for _, y in xs) / len(xs)
+    slope = sum((x - mx) * (y - my) for x, y in xs) / sum((x - mx) ** 2 for x, _ in xs)
+    print(f"| {series.upper()} | " + " | ".join(f"{pts[n]:.2e}" if n in pts else "-" for n in keep) + f" | {slope:.2f} |")
+PY
+    echo
+    echo "Where connections sample every path well, the MIS gives merging little weight: VCM's"
+    echo "error is BDPT's variance, its bias (∝ r_i²) below the noise, and the slope the theory's"
+    echo "variance-limited −1. Below that noise it would flatten toward the rate of the merges'"
+    echo "squared bias, −2(1 − α) = −0.5; tests/vcm.rs asserts the slope at a radius where the bias"
+    echo "shows."
+    echo
+  } >> "$md"
+}
+
 sweep_block() { # title integrator sweep [extra args]
   local title=$1 integrator=$2 sweep=$3; shift 3
   local tag=$(echo "$sweep" | cut -d= -f1)
@@ -80,6 +140,17 @@ sweep_block "MIS heuristic (BDPT)" bdpt "mis=balance,power" $REF
 sweep_block "Paths per batch" pt "batch=1024,4096,9216" $REF
 sweep_block "Scene-specialised against general pipelines" pt "pipelines=specialised,general" $REF
 sweep_block "Resolution (reference-free two-half estimate)" pt "resolution=0.5,1,2" --width 96 --height 96
+
+{
+  echo "## Vertex merging: the caustic seen in a mirror (PT vs BDPT vs VCM)"
+  echo
+  echo "96×72, max depth 32, ${SECONDS_PER_SERIES} s per series, VCM with its default radius"
+  echo "(0.003 × the scene's bounding radius, α = 0.75)."
+  echo
+} >> "$md"
+merge_block mirror-caustic-area bdpt 100 "BDPT is unbiased here: its s = 0 strategies (camera path → mirror → plane → glass → glass → light) reach the light, as path tracing does, slowly."
+merge_block mirror-caustic vcm 100 "No (s, t) connection reaches the reflected caustic under a point light, so PT and BDPT lack it at any time; it covers a small part of the image."
+consistency_block
 
 mv "$md" docs/accuracy.md
 rm -rf "$TMP"
