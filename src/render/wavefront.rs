@@ -32,36 +32,26 @@ const MAX_PASSES_PER_BATCH: u64 = 256;
 const BOUNCES_PER_CHECK: usize = 8;
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
-fn stage_list(integrator: Integrator) -> &'static [(&'static str, bool)] {
+fn stage_list(integrator: Integrator) -> Vec<(&'static str, bool)> {
+    const BDPT: [(&str, bool); 9] = [
+        ("generate_light", true),
+        ("intersect", false),
+        ("shade_light", false),
+        ("advance", true),
+        ("connect", false),
+        ("cache_light_vertices", false),
+        ("generate_camera", true),
+        ("shade_camera", false),
+        ("splat", false),
+    ];
+    // VCM and PPM: BDPT's stages, the light vertices sorted into the hash grid before the camera
+    // subpaths start.
+    const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
     match integrator {
-        Integrator::Pt => &[("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
-        Integrator::Lt => &[("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
-        Integrator::Bdpt => &[
-            ("generate_light", true),
-            ("intersect", false),
-            ("shade_light", false),
-            ("advance", true),
-            ("connect", false),
-            ("cache_light_vertices", false),
-            ("generate_camera", true),
-            ("shade_camera", false),
-            ("splat", false),
-        ],
-        Integrator::Vcm | Integrator::Ppm => &[
-            ("generate_light", true),
-            ("intersect", false),
-            ("shade_light", false),
-            ("advance", true),
-            ("connect", false),
-            ("cache_light_vertices", false),
-            ("grid_count", false),
-            ("grid_scan", false),
-            ("grid_scatter", false),
-            ("grid_sort", false),
-            ("generate_camera", true),
-            ("shade_camera", false),
-            ("splat", false),
-        ],
+        Integrator::Pt => vec![("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
+        Integrator::Lt => vec![("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
+        Integrator::Bdpt => BDPT.to_vec(),
+        Integrator::Vcm | Integrator::Ppm => [&BDPT[..6], &GRID[..], &BDPT[6..]].concat(),
     }
 }
 
@@ -333,7 +323,7 @@ impl Renderer {
             None
         };
         let mut pipelines = HashMap::new();
-        for &(name, control) in stage_list(integrator) {
+        for (name, control) in stage_list(integrator) {
             if name == "cache_light_vertices" && !cache {
                 continue; // only the stages the settings need
             }
