@@ -12,11 +12,11 @@ var<workgroup> stack_spill: array<u32, WORKGROUP * (STACK_SIZE - STACK_REGS)>;
 const EMPTY_SLOT: u32 = 0xffffffffu;
 
 fn tri_vertex(tri: u32, k: u32) -> vec3f {
-    return tri_verts[3u * tri + k].xyz;
+    return tri_texel(tri, k).xyz;
 }
 
 fn tri_material(tri: u32) -> u32 {
-    return bitcast<u32>(tri_verts[3u * tri].w);
+    return bitcast<u32>(tri_texel(tri, 0u).w);
 }
 
 // (v[kx], v[ky], v[kz]) with kx = (kz + 1) % 3, ky = (kz + 2) % 3: a rotation, done with selects
@@ -123,7 +123,7 @@ override COUNT_TRAVERSAL: bool = false;
 // (`WideBvh::stack_need` ≤ STACK_SIZE).
 fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
     var best = Hit(t_max_in, MISS, 0.0, 0.0);
-    if arrayLength(&nodes) == 0u || globals.tri_count == 0u {
+    if globals.tri_count == 0u {
         return best;
     }
     let r = ray_pre(o, d);
@@ -140,7 +140,7 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
         if sp == 0u {
             break;
         }
-        let n = nodes[top0.x];
+        let n = load_node(top0.x);
         var refill = 0u;
         if sp > STACK_REGS {
             refill = stack_spill[spill + sp - STACK_REGS - 1u];

@@ -34,6 +34,6 @@ fn make_interaction(hit: Hit) -> Interaction {
     if dot(nm, ng) > 0.0 {
         ns = nm;
     }
-    let light = bitcast<u32>(tri_verts[3u * hit.tri + 1u].w);
+    let light = bitcast<u32>(tri_texel(hit.tri, 1u).w);
     return Interaction(p, p_err, ng, ns, material, light);
 }

@@ -59,6 +59,39 @@ pub(crate) fn bind_all(device: &wgpu::Device, label: &str, layout: &wgpu::BindGr
     device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
 }
 
+/// Texels per row of a data texture (`shaders/bindings_scene.wgsl` DATA_ROW_SHIFT).
+pub const DATA_ROW: usize = 1 << 12;
+
+/// Read-only scene data that every ray reads (BVH nodes, triangles) as an Rgba32Uint texture,
+/// DATA_ROW texels a row, texel i at (i mod DATA_ROW, i / DATA_ROW). Texel fetches are gathers
+/// on a CPU adapter, where lavapipe's storage-buffer loads run lane by lane (docs/performance.md),
+/// and through the texture cache on GPUs (Aila & Laine 2009 fetched nodes as textures); a
+/// texture's size is bounded by its dimensions, not by the storage binding limit.
+fn data_texture(gpu: &Gpu, label: &str, texels: &[[u32; 4]], scene: &Scene) -> Result<wgpu::Texture> {
+    let rows = texels.len().div_ceil(DATA_ROW).max(1);
+    let max = gpu.limits.max_texture_dimension_2d as usize;
+    if rows > max || DATA_ROW > max {
+        bail!(
+            "{}: the {label} need {} texels of 16 bytes, over this device's {max}×{max} texture limit",
+            scene.path.display(),
+            texels.len()
+        );
+    }
+    let mut data = texels.to_vec();
+    data.resize(rows * DATA_ROW, [0; 4]);
+    let desc = wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d { width: DATA_ROW as u32, height: rows as u32, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Uint,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    };
+    Ok(gpu.device.create_texture_with_data(&gpu.queue, &desc, wgpu::util::TextureDataOrder::LayerMajor, bytemuck::cast_slice(&data)))
+}
+
 /// A storage buffer from `data`, never empty (wgpu refuses zero-sized bindings).
 pub(crate) fn storage_buffer<T: bytemuck::Pod + Default>(device: &wgpu::Device, label: &str, data: &[T], extra: wgpu::BufferUsages) -> wgpu::Buffer {
     let one = [T::default()];
@@ -304,9 +337,11 @@ impl SceneGpu {
             mapped_at_creation: false,
         });
         // (binding, buffer): bindings 6 (normals) and 7–9 (environment) exist only with the feature.
+        let data_textures = [
+            (1, data_texture(gpu, "bvh nodes", bytemuck::cast_slice(&wide.nodes), scene)?),
+            (2, data_texture(gpu, "triangle vertices", bytemuck::cast_slice(&verts), scene)?),
+        ];
         let mut buffers = vec![
-            (1, storage_buffer(device, "bvh nodes", &wide.nodes, none)),
-            (2, storage_buffer(device, "triangle vertices", &verts, none)),
             (3, storage_buffer(device, "materials", &materials, none)),
             (4, storage_buffer(device, "lights", &lights, none)),
             (5, storage_buffer(device, "light alias table", &alias, none)),
@@ -381,9 +416,17 @@ impl SceneGpu {
             ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
             count: None,
         }];
+        entries.extend(data_textures.iter().map(|(b, _)| wgpu::BindGroupLayoutEntry {
+            binding: *b,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Uint, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
+            count: None,
+        }));
         entries.extend(buffers.iter().map(|(b, _)| storage_entry(*b, true)));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("scene"), entries: &entries });
         let mut group_entries = vec![wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }];
+        let views: Vec<_> = data_textures.iter().map(|(i, t)| (*i, t.create_view(&Default::default()))).collect();
+        group_entries.extend(views.iter().map(|(i, v)| wgpu::BindGroupEntry { binding: *i, resource: wgpu::BindingResource::TextureView(v) }));
         group_entries.extend(buffers.iter().map(|(i, b)| wgpu::BindGroupEntry { binding: *i, resource: b.as_entire_binding() }));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
         drop(group_entries);
