@@ -7,7 +7,7 @@
 // (BLEND). Light sampling weights by it, so a cut-out emitter point is a miss and a BLEND one
 // counts with the coverage a hit would find.
 fn light_coverage(tri: u32, b1: f32, b2: f32) -> f32 {
-    let m = materials[tri_material(tri)];
+    let m = load_material(tri_material(tri));
     if m.alpha_mode == ALPHA_OPAQUE {
         return 1.0;
     }

@@ -6,8 +6,9 @@
 @group(0) @binding(1) var nodes: texture_2d<u32>;
 @group(0) @binding(2) var tri_verts: texture_2d<u32>;
 const DATA_ROW_SHIFT: u32 = 12u;
-@group(0) @binding(3) var<storage, read> materials: array<Material>;
-@group(0) @binding(4) var<storage, read> lights: array<Light>;
+// Materials: seven texels each; lights: five.
+@group(0) @binding(3) var materials: texture_2d<u32>;
+@group(0) @binding(4) var lights: texture_2d<u32>;
 @group(0) @binding(5) var<storage, read> light_alias: array<AliasEntry>;
 
 fn data_texel(t: texture_2d<u32>, i: u32) -> vec4u {
@@ -29,5 +30,41 @@ fn load_node(i: u32) -> Bvh4Node {
         bitcast<vec4f>(data_texel(nodes, b + 5u)),
         data_texel(nodes, b + 6u),
         data_texel(nodes, b + 7u),
+    );
+}
+
+fn load_material(i: u32) -> Material {
+    let b = 7u * i;
+    let t0 = data_texel(materials, b);
+    let t1 = data_texel(materials, b + 1u);
+    let t2 = data_texel(materials, b + 2u);
+    let t3 = data_texel(materials, b + 3u);
+    let t4 = data_texel(materials, b + 4u);
+    let t5 = data_texel(materials, b + 5u);
+    let t6 = data_texel(materials, b + 6u);
+    return Material(
+        bitcast<vec3f>(t0.xyz), t0.w,
+        bitcast<vec3f>(t1.xyz), t1.w,
+        bitcast<vec3f>(t2.xyz), bitcast<f32>(t2.w),
+        bitcast<vec3f>(t3.xyz), bitcast<f32>(t3.w),
+        bitcast<f32>(t4.x), bitcast<f32>(t4.y), t4.z, t4.w,
+        t5.x, t5.y, bitcast<f32>(t5.z), t5.w,
+        bitcast<f32>(t6.x), bitcast<f32>(t6.y), bitcast<f32>(t6.z), t6.w,
+    );
+}
+
+fn load_light(i: u32) -> Light {
+    let b = 5u * i;
+    let t0 = data_texel(lights, b);
+    let t1 = data_texel(lights, b + 1u);
+    let t2 = data_texel(lights, b + 2u);
+    let t3 = data_texel(lights, b + 3u);
+    let t4 = data_texel(lights, b + 4u);
+    return Light(
+        bitcast<vec3f>(t0.xyz), t0.w,
+        bitcast<vec3f>(t1.xyz), t1.w,
+        bitcast<vec3f>(t2.xyz), bitcast<f32>(t2.w),
+        bitcast<f32>(t3.x), bitcast<f32>(t3.y), t3.z, t3.w,
+        bitcast<f32>(t4.x), bitcast<f32>(t4.y), t4.z, t4.w,
     );
 }

@@ -30,7 +30,7 @@ fn make_interaction(hit: Hit) -> Interaction {
     }
     let material = tri_material(hit.tri);
     // A mapped normal that turns below the geometric surface is not used (no light through it).
-    let nm = apply_normal_map(materials[material], hit.tri, hit.b1, hit.b2, ns, ng);
+    let nm = apply_normal_map(load_material(material), hit.tri, hit.b1, hit.b2, ns, ng);
     if dot(nm, ng) > 0.0 {
         ns = nm;
     }

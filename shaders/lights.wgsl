@@ -76,7 +76,7 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
     if globals.light_count == 0u {
         return s;
     }
-    let light = lights[sample_alias(u_sel, globals.light_count)];
+    let light = load_light(sample_alias(u_sel, globals.light_count));
     if HAS_POINT_LIGHTS && (light.kind == LIGHT_POINT || light.kind == LIGHT_SPOT) {
         let d = light.position - ref_p;
         let r2 = dot(d, d);
@@ -129,7 +129,7 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
         let r2 = dot(d, d);
         let cos_l = abs(dot(s.n, d)) / sqrt(r2);
         if r2 > 0.0 && cos_l > 0.0 && light.area > 0.0 {
-            s.li = area_le(light, s.n, -d) * emission_scale(materials[tri_material(light.tri)], light.tri, b.x, b.y) * light_coverage(light.tri, b.x, b.y);
+            s.li = area_le(light, s.n, -d) * emission_scale(load_material(tri_material(light.tri)), light.tri, b.x, b.y) * light_coverage(light.tri, b.x, b.y);
             // Area measure → solid angle: dA = r² dω / |cos θ_l|.
             s.pdf = light.pmf * r2 / (cos_l * light.area);
             if !(s.pdf < F32_MAX) {
@@ -146,7 +146,7 @@ fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
 
 // Solid-angle pdf with which sample_li would have chosen point p_l (normal n_l) on area light `id`.
 fn pdf_li_area(id: u32, ref_p: vec3f, p_l: vec3f, n_l: vec3f) -> f32 {
-    let light = lights[id];
+    let light = load_light(id);
     let d = p_l - ref_p;
     let r2 = dot(d, d);
     let cos_l = abs(dot(n_l, d)) / sqrt(r2);
@@ -181,7 +181,7 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
     if globals.light_count == 0u {
         return e;
     }
-    let light = lights[sample_alias(u_sel, globals.light_count)];
+    let light = load_light(sample_alias(u_sel, globals.light_count));
     if HAS_POINT_LIGHTS && light.kind == LIGHT_SPOT {
         let c = 1.0 - u_dir.x * (1.0 - light.cos_outer);
         let r = sqrt(max(0.0, 1.0 - c * c));
@@ -271,7 +271,7 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         e.n = n;
         e.dir = normalize(basis(n) * local);
         e.cos_l = dot(n, e.dir);
-        e.le = light.emission * emission_scale(materials[tri_material(light.tri)], light.tri, b.x, b.y) * light_coverage(light.tri, b.x, b.y);
+        e.le = light.emission * emission_scale(load_material(tri_material(light.tri)), light.tri, b.x, b.y) * light_coverage(light.tri, b.x, b.y);
         e.pdf_pos = light.pmf / light.area;
         e.pdf_emit = e.pdf_pos * face_pdf * e.cos_l * INV_PI;
         e.ok = e.cos_l > 0.0 && e.pdf_emit > 0.0 && light.area > 0.0;
@@ -282,7 +282,7 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
 // Directional pdf (solid angle, no pmf, no position pdf) of area light `id` emitting along w
 // from a point with geometric normal n_l.
 fn pdf_le_dir_area(id: u32, n_l: vec3f, w: vec3f) -> f32 {
-    let light = lights[id];
+    let light = load_light(id);
     let c = dot(n_l, w);
     if light.double_sided != 0u {
         return 0.5 * abs(c) * INV_PI;
@@ -302,7 +302,7 @@ struct EnvHit {
 fn env_hit(w: vec3f) -> EnvHit {
     var h = EnvHit(vec3f(0.0), 0.0, 0.0);
     if HAS_ENVIRONMENT && globals.env_light != NO_LIGHT {
-        let light = lights[globals.env_light];
+        let light = load_light(globals.env_light);
         h.le = env_le(w);
         h.pdf_li = light.pmf * env_pdf(w);
         h.pdf_emit = h.pdf_li / (PI * light.radius * light.radius);

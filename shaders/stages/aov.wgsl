@@ -22,7 +22,7 @@ fn aov(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_inde
             continue;
         }
         let si = make_interaction(hit);
-        let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
+        let m = material_at(load_material(si.material), hit.tri, hit.b1, hit.b2);
         albedo += vec4f(m.base_color, 0.0);
         normal += vec4f(select(si.ns, -si.ns, dot(si.ns, ray.d) > 0.0), 0.0);
         depth += vec4f(hit.t, 0.0, 0.0, 0.0);

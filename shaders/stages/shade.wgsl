@@ -25,7 +25,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let si = make_interaction(hit);
-    let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
+    let m = material_at(load_material(si.material), hit.tri, hit.b1, hit.b2);
     let wo = -path.dir;
     // Beer–Lambert over the segment just travelled inside a solid dielectric.
     if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
@@ -34,7 +34,7 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
 
     // s = 0 in BDPT terms: the path found an emitter by itself.
     if HAS_AREA_LIGHTS && si.light != NO_LIGHT {
-        let le = area_le(lights[si.light], si.ng, wo) * emission_scale(m, hit.tri, hit.b1, hit.b2);
+        let le = area_le(load_light(si.light), si.ng, wo) * emission_scale(m, hit.tri, hit.b1, hit.b2);
         if any(le > vec3f(0.0)) {
             var w = 1.0;
             if path.pdf_dir > 0.0 {

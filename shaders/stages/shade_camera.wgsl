@@ -41,7 +41,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let si = make_interaction(hit);
-    let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
+    let m = material_at(load_material(si.material), hit.tri, hit.b1, hit.b2);
     let wo = -path.dir;
     if !arrive(&path, si, m, hit.t) {
         return;
@@ -49,7 +49,7 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
 
     // s = 0.
     if HAS_AREA_LIGHTS && si.light != NO_LIGHT && path.length - 1u <= globals.max_depth {
-        let light = lights[si.light];
+        let light = load_light(si.light);
         let le = area_le(light, si.ng, wo) * emission_scale(m, hit.tri, hit.b1, hit.b2);
         if any(le > vec3f(0.0)) {
             let direct_pdf_a = light.pmf / light.area;
@@ -164,7 +164,7 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
     if !any(f_c > vec3f(0.0)) {
         return;
     }
-    let ml = material_at(materials[lv.material], lv.tri, lv.b1, lv.b2);
+    let ml = material_at(load_material(lv.material), lv.tri, lv.b1, lv.b2);
     let f_l = bsdf_eval(ml, lv.wo, -dir, lv.ng, lv.ns, true);
     if !any(f_l > vec3f(0.0)) {
         return;

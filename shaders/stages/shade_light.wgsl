@@ -14,7 +14,7 @@ fn shade_light(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let si = make_interaction(hit);
-    let m = material_at(materials[si.material], hit.tri, hit.b1, hit.b2);
+    let m = material_at(load_material(si.material), hit.tri, hit.b1, hit.b2);
     let wo = -path.dir;
     if !arrive(&path, si, m, hit.t) {
         return;

@@ -340,10 +340,10 @@ impl SceneGpu {
         let data_textures = [
             (1, data_texture(gpu, "bvh nodes", bytemuck::cast_slice(&wide.nodes), scene)?),
             (2, data_texture(gpu, "triangle vertices", bytemuck::cast_slice(&verts), scene)?),
+            (3, data_texture(gpu, "materials", bytemuck::cast_slice(&materials), scene)?),
+            (4, data_texture(gpu, "lights", bytemuck::cast_slice(&lights), scene)?),
         ];
         let mut buffers = vec![
-            (3, storage_buffer(device, "materials", &materials, none)),
-            (4, storage_buffer(device, "lights", &lights, none)),
             (5, storage_buffer(device, "light alias table", &alias, none)),
         ];
         if features.shading_normals {
