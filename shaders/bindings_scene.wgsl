@@ -3,16 +3,16 @@
 // Data textures (src/render/scene_gpu.rs `data_texture`): texel i at (i mod 2^DATA_ROW_SHIFT, i >>
 // DATA_ROW_SHIFT). Nodes: eight texels each (Bvh4Node's fields in order). Triangles: three texels
 // each in BVH order, xyz vertices; v0.w = material id, v1.w = light id.
-@group(0) @binding(1) var nodes: texture_2d<u32>;
-@group(0) @binding(2) var tri_verts: texture_2d<u32>;
+@group(0) @binding(1) var nodes: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(2) var tri_verts: texture_storage_2d<rgba32uint, read>;
 const DATA_ROW_SHIFT: u32 = 12u;
 // Materials: seven texels each; lights: five.
-@group(0) @binding(3) var materials: texture_2d<u32>;
-@group(0) @binding(4) var lights: texture_2d<u32>;
+@group(0) @binding(3) var materials: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(4) var lights: texture_storage_2d<rgba32uint, read>;
 @group(0) @binding(5) var<storage, read> light_alias: array<AliasEntry>;
 
-fn data_texel(t: texture_2d<u32>, i: u32) -> vec4u {
-    return textureLoad(t, vec2u(i & ((1u << DATA_ROW_SHIFT) - 1u), i >> DATA_ROW_SHIFT), 0);
+fn data_texel(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec4u {
+    return textureLoad(t, vec2u(i & ((1u << DATA_ROW_SHIFT) - 1u), i >> DATA_ROW_SHIFT));
 }
 
 fn tri_texel(tri: u32, k: u32) -> vec4f {

@@ -62,10 +62,11 @@ pub(crate) fn bind_all(device: &wgpu::Device, label: &str, layout: &wgpu::BindGr
 /// Texels per row of a data texture (`shaders/bindings_scene.wgsl` DATA_ROW_SHIFT).
 pub const DATA_ROW: usize = 1 << 12;
 
-/// Read-only scene data that every ray reads (BVH nodes, triangles) as an Rgba32Uint texture,
-/// DATA_ROW texels a row, texel i at (i mod DATA_ROW, i / DATA_ROW). Texel fetches are gathers
-/// on a CPU adapter, where lavapipe's storage-buffer loads run lane by lane (docs/performance.md),
-/// and through the texture cache on GPUs (Aila & Laine 2009 fetched nodes as textures); a
+/// Read-only scene data that every ray reads (BVH nodes, triangles, materials, lights) as a
+/// read-only Rgba32Uint storage texture, DATA_ROW texels a row, texel i at (i mod DATA_ROW,
+/// i / DATA_ROW). On lavapipe an image load is one vector gather where a storage-buffer load runs
+/// lane by lane, with a bounds check per component (docs/performance.md: 2.7 → 1.0 ns per vec4
+/// load); on GPUs it goes through the texture path, as Aila & Laine (2009) fetched BVH nodes. A
 /// texture's size is bounded by its dimensions, not by the storage binding limit.
 fn data_texture(gpu: &Gpu, label: &str, texels: &[[u32; 4]], scene: &Scene) -> Result<wgpu::Texture> {
     let rows = texels.len().div_ceil(DATA_ROW).max(1);
@@ -86,7 +87,7 @@ fn data_texture(gpu: &Gpu, label: &str, texels: &[[u32; 4]], scene: &Scene) -> R
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba32Uint,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING,
+        usage: wgpu::TextureUsages::STORAGE_BINDING,
         view_formats: &[],
     };
     Ok(gpu.device.create_texture_with_data(&gpu.queue, &desc, wgpu::util::TextureDataOrder::LayerMajor, bytemuck::cast_slice(&data)))
@@ -419,7 +420,7 @@ impl SceneGpu {
         entries.extend(data_textures.iter().map(|(b, _)| wgpu::BindGroupLayoutEntry {
             binding: *b,
             visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::Texture { sample_type: wgpu::TextureSampleType::Uint, view_dimension: wgpu::TextureViewDimension::D2, multisampled: false },
+            ty: wgpu::BindingType::StorageTexture { access: wgpu::StorageTextureAccess::ReadOnly, format: wgpu::TextureFormat::Rgba32Uint, view_dimension: wgpu::TextureViewDimension::D2 },
             count: None,
         }));
         entries.extend(buffers.iter().map(|(b, _)| storage_entry(*b, true)));
