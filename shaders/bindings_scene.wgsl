@@ -9,10 +9,23 @@ const DATA_ROW_SHIFT: u32 = 12u;
 // Materials: seven texels each; lights: five.
 @group(0) @binding(3) var materials: texture_storage_2d<rgba32uint, read>;
 @group(0) @binding(4) var lights: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(5) var<storage, read> light_alias: array<AliasEntry>;
+// The light alias table: one AliasEntry per two words (data_pair).
+@group(0) @binding(5) var light_alias: texture_storage_2d<rgba32uint, read>;
 
 fn data_texel(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec4u {
     return textureLoad(t, vec2u(i & ((1u << DATA_ROW_SHIFT) - 1u), i >> DATA_ROW_SHIFT));
+}
+
+// Word i of a data texture (four a texel), and the two-word record i.
+fn data_word(t: texture_storage_2d<rgba32uint, read>, i: u32) -> u32 {
+    let v = data_texel(t, i >> 2u);
+    let k = i & 3u;
+    return select(select(v.x, v.y, k == 1u), select(v.z, v.w, k == 3u), k >= 2u);
+}
+
+fn data_pair(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec2u {
+    let v = data_texel(t, i >> 1u);
+    return select(v.xy, v.zw, (i & 1u) == 1u);
 }
 
 fn tri_texel(tri: u32, k: u32) -> vec4f {

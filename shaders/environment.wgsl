@@ -1,9 +1,11 @@
 // The environment: an equirectangular map of radiance at infinity (a constant background is a
 // 1×1 map), importance-sampled ∝ (average radiance × sin θ) per texel through an alias table.
 // Direction (x, y, z) ↔ u = 0.5 + atan2(x, −z) / 2π, v = acos(y) / π (scene-semantics.md).
-@group(0) @binding(7) var<storage, read> env_texels: array<vec4f>;
-@group(0) @binding(8) var<storage, read> env_alias: array<AliasEntry>;
-@group(0) @binding(9) var<storage, read> env_pmf: array<f32>;
+// Data textures: radiance texels (one texel each), the texels' alias table (data_pair) and pmf
+// (data_word).
+@group(0) @binding(7) var env_texels: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(8) var env_alias: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(9) var env_pmf: texture_storage_2d<rgba32uint, read>;
 
 const HAS_ENVIRONMENT: bool = true;
 
@@ -23,7 +25,7 @@ fn env_texel(x: i32, y: i32) -> vec3f {
     let h = i32(globals.env_height);
     let xi = ((x % w) + w) % w; // u wraps
     let yi = clamp(y, 0, h - 1); // v clamps at the poles
-    return env_texels[u32(yi * w + xi)].xyz;
+    return bitcast<vec4f>(data_texel(env_texels, u32(yi * w + xi))).xyz;
 }
 
 // Radiance arriving from direction w (bilinear, texel centres at (i + ½)/W).
@@ -47,7 +49,7 @@ fn env_pdf(w: vec3f) -> f32 {
     }
     let x = min(u32(uv.x * f32(globals.env_width)), globals.env_width - 1u);
     let y = min(u32(uv.y * f32(globals.env_height)), globals.env_height - 1u);
-    let pmf = env_pmf[y * globals.env_width + x];
+    let pmf = bitcast<f32>(data_word(env_pmf, y * globals.env_width + x));
     return pmf * f32(globals.env_width * globals.env_height) / (2.0 * PI * PI * s);
 }
 
@@ -57,8 +59,8 @@ fn env_sample(u: vec3f) -> vec4f {
     // Alias table over texels (same scheme as sample_alias over lights).
     let xa = u.x * f32(n);
     let i0 = min(u32(xa), n - 1u);
-    let e = env_alias[i0];
-    let i = select(e.alias_index, i0, min(xa - f32(i0), 0.99999994) < e.q);
+    let e = data_pair(env_alias, i0);
+    let i = select(e.y, i0, min(xa - f32(i0), 0.99999994) < bitcast<f32>(e.x));
     let tx = i % globals.env_width;
     let ty = i / globals.env_width;
     let uv = vec2f((f32(tx) + u.y) / f32(globals.env_width), (f32(ty) + u.z) / f32(globals.env_height));

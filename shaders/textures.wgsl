@@ -3,23 +3,26 @@
 // (lavapipe has no binding arrays), glTF's wrap modes, bilinear unless the sampler says NEAREST,
 // sRGB decoded to linear before filtering (scene-semantics.md). uv (0, 0) is the image's
 // top-left corner; texel centres sit at (i + ½) / size.
-@group(0) @binding(10) var<storage, read> tex_info: array<TexInfo>;
-@group(0) @binding(11) var<storage, read> texels: array<u32>;
+// Data textures: TexInfo (one texel each), the RGBA8 texels (data_word), uvs, TexRef (two texels).
+@group(0) @binding(10) var tex_info: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(11) var texels: texture_storage_2d<rgba32uint, read>;
 // Two vec4 per triangle and uv set: (u0, v0, u1, v1), (u2, v2, –, –); set 1 (when a texture
 // reads it) follows all of set 0.
-@group(0) @binding(12) var<storage, read> tri_uvs: array<vec4f>;
-@group(0) @binding(13) var<storage, read> tex_refs: array<TexRef>;
+@group(0) @binding(12) var tri_uvs: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(13) var tex_refs: texture_storage_2d<rgba32uint, read>;
 
 fn tri_uv(tri: u32, uv_set: u32, b1: f32, b2: f32) -> vec2f {
     let k = 2u * (uv_set * globals.tri_count + tri);
-    let a = tri_uvs[k];
-    let c = tri_uvs[k + 1u].xy;
+    let a = bitcast<vec4f>(data_texel(tri_uvs, k));
+    let c = bitcast<vec4f>(data_texel(tri_uvs, k + 1u)).xy;
     return (1.0 - b1 - b2) * a.xy + b1 * a.zw + b2 * c;
 }
 
 // Texture reference `r` at a surface point.
 fn tex_lookup(r: u32, tri: u32, b1: f32, b2: f32) -> vec4f {
-    let t = tex_refs[r];
+    let r0 = data_texel(tex_refs, 2u * r);
+    let r1 = data_texel(tex_refs, 2u * r + 1u);
+    let t = TexRef(bitcast<vec3f>(r0.xyz), r0.w, bitcast<vec3f>(r1.xyz), r1.w);
     let uv = vec3f(tri_uv(tri, t.uv_set, b1, b2), 1.0);
     return tex_sample(t.tex, vec2f(dot(t.row0, uv), dot(t.row1, uv)));
 }
@@ -42,7 +45,7 @@ fn wrap_texel(i: i32, n: i32, mode: u32) -> i32 {
 fn tex_fetch(t: TexInfo, x: i32, y: i32) -> vec4f {
     let xi = wrap_texel(x, i32(t.width), t.flags & 3u);
     let yi = wrap_texel(y, i32(t.height), (t.flags >> 2u) & 3u);
-    var c = unpack4x8unorm(texels[t.offset + u32(yi) * t.width + u32(xi)]);
+    var c = unpack4x8unorm(data_word(texels, t.offset + u32(yi) * t.width + u32(xi)));
     if (t.flags & TEX_SRGB) != 0u {
         c = vec4f(srgb_decode(c.rgb), c.a);
     }
@@ -50,7 +53,8 @@ fn tex_fetch(t: TexInfo, x: i32, y: i32) -> vec4f {
 }
 
 fn tex_sample(id: u32, uv: vec2f) -> vec4f {
-    let t = tex_info[id];
+    let v = data_texel(tex_info, id);
+    let t = TexInfo(v.x, v.y, v.z, v.w);
     let p = uv * vec2f(f32(t.width), f32(t.height));
     if (t.flags & TEX_NEAREST) != 0u {
         return tex_fetch(t, i32(floor(p.x)), i32(floor(p.y)));

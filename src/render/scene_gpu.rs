@@ -29,7 +29,8 @@ pub struct SceneGpu {
     pub layout: wgpu::BindGroupLayout,
     pub bind_group: wgpu::BindGroup,
     pub globals: wgpu::Buffer,
-    buffers: Vec<wgpu::Buffer>,
+    /// The scene's data textures (`data_texture`).
+    textures: Vec<wgpu::Texture>,
 }
 
 fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -68,7 +69,10 @@ pub const DATA_ROW: usize = 1 << 12;
 /// lane by lane, with a bounds check per component (docs/performance.md: 2.7 → 1.0 ns per vec4
 /// load); on GPUs it goes through the texture path, as Aila & Laine (2009) fetched BVH nodes. A
 /// texture's size is bounded by its dimensions, not by the storage binding limit.
-fn data_texture(gpu: &Gpu, label: &str, texels: &[[u32; 4]], scene: &Scene) -> Result<wgpu::Texture> {
+fn data_texture<T: bytemuck::Pod>(gpu: &Gpu, label: &str, data: &[T], scene: &Scene) -> Result<wgpu::Texture> {
+    // Any 4-byte-aligned records, packed four words a texel (the shaders' data_word, data_pair).
+    let words: &[u32] = bytemuck::cast_slice(data);
+    let mut texels: Vec<[u32; 4]> = words.chunks(4).map(|c| std::array::from_fn(|k| c.get(k).copied().unwrap_or(0))).collect();
     let rows = texels.len().div_ceil(DATA_ROW).max(1);
     let max = gpu.limits.max_texture_dimension_2d as usize;
     if rows > max || DATA_ROW > max {
@@ -78,8 +82,7 @@ fn data_texture(gpu: &Gpu, label: &str, texels: &[[u32; 4]], scene: &Scene) -> R
             texels.len()
         );
     }
-    let mut data = texels.to_vec();
-    data.resize(rows * DATA_ROW, [0; 4]);
+    texels.resize(rows * DATA_ROW, [0; 4]);
     let desc = wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d { width: DATA_ROW as u32, height: rows as u32, depth_or_array_layers: 1 },
@@ -90,7 +93,7 @@ fn data_texture(gpu: &Gpu, label: &str, texels: &[[u32; 4]], scene: &Scene) -> R
         usage: wgpu::TextureUsages::STORAGE_BINDING,
         view_formats: &[],
     };
-    Ok(gpu.device.create_texture_with_data(&gpu.queue, &desc, wgpu::util::TextureDataOrder::LayerMajor, bytemuck::cast_slice(&data)))
+    Ok(gpu.device.create_texture_with_data(&gpu.queue, &desc, wgpu::util::TextureDataOrder::LayerMajor, bytemuck::cast_slice(&texels)))
 }
 
 /// A storage buffer from `data`, never empty (wgpu refuses zero-sized bindings).
@@ -330,7 +333,6 @@ impl SceneGpu {
             }
         }
         let (materials, tex_refs) = gpu_materials(scene, features.textures);
-        let none = wgpu::BufferUsages::empty();
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -338,15 +340,13 @@ impl SceneGpu {
             mapped_at_creation: false,
         });
         // (binding, buffer): bindings 6 (normals) and 7–9 (environment) exist only with the feature.
-        let data_textures = [
-            (1, data_texture(gpu, "bvh nodes", bytemuck::cast_slice(&wide.nodes), scene)?),
-            (2, data_texture(gpu, "triangle vertices", bytemuck::cast_slice(&verts), scene)?),
-            (3, data_texture(gpu, "materials", bytemuck::cast_slice(&materials), scene)?),
-            (4, data_texture(gpu, "lights", bytemuck::cast_slice(&lights), scene)?),
+        let mut data_textures = vec![
+            (1, data_texture(gpu, "bvh nodes", &wide.nodes, scene)?),
+            (2, data_texture(gpu, "triangle vertices", &verts, scene)?),
+            (3, data_texture(gpu, "materials", &materials, scene)?),
+            (4, data_texture(gpu, "lights", &lights, scene)?),
         ];
-        let mut buffers = vec![
-            (5, storage_buffer(device, "light alias table", &alias, none)),
-        ];
+        data_textures.push((5, data_texture(gpu, "light alias table", &alias, scene)?));
         if features.shading_normals {
             let normals: Vec<[f32; 4]> = bvh
                 .order
@@ -357,7 +357,7 @@ impl SceneGpu {
                     n.map(|v| [v.x, v.y, v.z, 0.0])
                 })
                 .collect();
-            buffers.push((6, storage_buffer(device, "shading normals", &normals, none)));
+            data_textures.push((6, data_texture(gpu, "shading normals", &normals, scene)?));
         }
         let env_size = environment.as_ref().map(|e| (e.width, e.height)).unwrap_or((0, 0));
         if features.textures {
@@ -393,23 +393,23 @@ impl SceneGpu {
             if features.uv1 {
                 uvs.extend(set(1));
             }
-            buffers.push((10, storage_buffer(device, "texture info", &info, none)));
-            buffers.push((11, storage_buffer(device, "texels", &texels, none)));
-            buffers.push((12, storage_buffer(device, "texture coordinates", &uvs, none)));
-            buffers.push((13, storage_buffer(device, "texture references", &tex_refs, none)));
+            data_textures.push((10, data_texture(gpu, "texture info", &info, scene)?));
+            data_textures.push((11, data_texture(gpu, "texels", &texels, scene)?));
+            data_textures.push((12, data_texture(gpu, "texture coordinates", &uvs, scene)?));
+            data_textures.push((13, data_texture(gpu, "texture references", &tex_refs, scene)?));
             if features.normal_maps {
                 let tangents: Vec<[f32; 4]> = bvh
                     .order
                     .iter()
                     .flat_map(|&src| scene.triangles[src as usize].tangent.unwrap_or([glam::Vec4::new(1.0, 0.0, 0.0, 1.0); 3]).map(|t| t.to_array()))
                     .collect();
-                buffers.push((14, storage_buffer(device, "tangents", &tangents, none)));
+                data_textures.push((14, data_texture(gpu, "tangents", &tangents, scene)?));
             }
         }
         if let Some((texels, ea, epmf)) = &env_data {
-            buffers.push((7, storage_buffer(device, "environment texels", texels, none)));
-            buffers.push((8, storage_buffer(device, "environment alias table", ea, none)));
-            buffers.push((9, storage_buffer(device, "environment texel pmf", epmf, none)));
+            data_textures.push((7, data_texture(gpu, "environment texels", texels, scene)?));
+            data_textures.push((8, data_texture(gpu, "environment alias table", ea, scene)?));
+            data_textures.push((9, data_texture(gpu, "environment texel pmf", epmf, scene)?));
         }
         let mut entries = vec![wgpu::BindGroupLayoutEntry {
             binding: 0,
@@ -423,15 +423,13 @@ impl SceneGpu {
             ty: wgpu::BindingType::StorageTexture { access: wgpu::StorageTextureAccess::ReadOnly, format: wgpu::TextureFormat::Rgba32Uint, view_dimension: wgpu::TextureViewDimension::D2 },
             count: None,
         }));
-        entries.extend(buffers.iter().map(|(b, _)| storage_entry(*b, true)));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("scene"), entries: &entries });
         let mut group_entries = vec![wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }];
         let views: Vec<_> = data_textures.iter().map(|(i, t)| (*i, t.create_view(&Default::default()))).collect();
         group_entries.extend(views.iter().map(|(i, v)| wgpu::BindGroupEntry { binding: *i, resource: wgpu::BindingResource::TextureView(v) }));
-        group_entries.extend(buffers.iter().map(|(i, b)| wgpu::BindGroupEntry { binding: *i, resource: b.as_entire_binding() }));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
         drop(group_entries);
-        let buffers = buffers.into_iter().map(|(_, b)| b).collect();
+        let textures = data_textures.into_iter().map(|(_, t)| t).collect();
         Ok(SceneGpu {
             tri_count: bvh.triangles.len() as u32,
             wide_nodes: wide.nodes.len() as u32,
@@ -439,7 +437,7 @@ impl SceneGpu {
             wide_stack: wide.stack_need,
             radiance_scale,
             scene_radius: scene.bounding_sphere().1,
-            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, buffers })
+            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, textures })
     }
 
     /// Modules that depend on the scene's features (composition; see gpu/shader.rs).
@@ -468,7 +466,7 @@ impl SceneGpu {
         ]
     }
 
-    pub fn buffer_bytes(&self) -> u64 {
-        self.buffers.iter().map(|b| b.size()).sum()
+    pub fn data_bytes(&self) -> u64 {
+        self.textures.iter().map(|t| t.width() as u64 * t.height() as u64 * 16).sum()
     }
 }
