@@ -63,6 +63,12 @@ pub(crate) fn bind_all(device: &wgpu::Device, label: &str, layout: &wgpu::BindGr
 /// Texels per row of a data texture (`shaders/bindings_scene.wgsl` DATA_ROW_SHIFT).
 pub const DATA_ROW: usize = 1 << 12;
 
+/// Bytes one data texture holds: DATA_ROW texels a row, as many rows as the device's largest 2D
+/// texture (1 GiB on lavapipe, eight times its storage binding limit).
+pub fn data_texture_capacity(gpu: &Gpu) -> u64 {
+    DATA_ROW as u64 * gpu.limits.max_texture_dimension_2d as u64 * 16
+}
+
 /// Read-only scene data that every ray reads (BVH nodes, triangles, materials, lights) as a
 /// read-only Rgba32Uint storage texture, DATA_ROW texels a row, texel i at (i mod DATA_ROW,
 /// i / DATA_ROW). On lavapipe an image load is one vector gather where a storage-buffer load runs
@@ -217,15 +223,16 @@ impl SceneGpu {
                 bvh::wide::STACK_SIZE
             );
         }
-        let max_binding = gpu.limits.max_storage_buffer_binding_size as u64;
+        // Per-triangle tables (vertices, normals, tangents: 48 bytes a triangle) are data textures.
+        let capacity = data_texture_capacity(gpu);
         let need = (bvh.triangles.len() * 48) as u64;
-        if need > max_binding {
+        if need > capacity {
             bail!(
-                "{}: {} triangles need {} MiB of vertex storage, over this device's storage binding limit of {} MiB",
+                "{}: {} triangles need {} MiB of vertex data, over this device's data texture capacity of {} MiB",
                 scene.path.display(),
                 bvh.triangles.len(),
                 need >> 20,
-                max_binding >> 20
+                capacity >> 20
             );
         }
 
@@ -293,8 +300,8 @@ impl SceneGpu {
         if let Some(env) = &environment {
             let (w, h) = (env.width as usize, env.height as usize);
             let texel_bytes = (w * h * 16) as u64;
-            if texel_bytes > max_binding {
-                bail!("{}: the environment map ({w}×{h}) needs {} MiB, over this device's storage binding limit of {} MiB", scene.path.display(), texel_bytes >> 20, max_binding >> 20);
+            if texel_bytes > capacity {
+                bail!("{}: the environment map ({w}×{h}) needs {} MiB, over this device's data texture capacity of {} MiB", scene.path.display(), texel_bytes >> 20, capacity >> 20);
             }
             // Texel weights ∝ average radiance × sin θ (the solid angle a texel covers).
             let weights: Vec<f64> = (0..w * h)
@@ -363,8 +370,8 @@ impl SceneGpu {
         if features.textures {
             let mut info = Vec::new();
             let mut texels: Vec<u32> = Vec::new();
-            // Over the binding limit, the largest textures are halved (with a warning) first.
-            let (textures, reduced) = crate::scene::texture::fit_within(&scene.textures, max_binding);
+            // Over the data texture's capacity, the largest textures are halved (with a warning) first.
+            let (textures, reduced) = crate::scene::texture::fit_within(&scene.textures, capacity);
             for w in &reduced {
                 eprintln!("warning: {}: {w}", scene.path.display());
             }
@@ -373,12 +380,12 @@ impl SceneGpu {
                 info.push(layout::TexInfo { offset: texels.len() as u32, width: t.width, height: t.height, flags });
                 texels.extend(&t.texels);
             }
-            if texels.len() as u64 * 4 > max_binding {
+            if texels.len() as u64 * 4 > capacity {
                 bail!(
-                    "{}: the scene's textures need {} MiB, over this device's storage binding limit of {} MiB",
+                    "{}: the scene's textures need {} MiB, over this device's data texture capacity of {} MiB",
                     scene.path.display(),
                     (texels.len() as u64 * 4) >> 20,
-                    max_binding >> 20
+                    capacity >> 20
                 );
             }
             // Set 0 for every triangle, then (only if a texture reads it) set 1.
