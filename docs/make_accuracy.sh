@@ -24,18 +24,20 @@ adapter=$($D info scenes/cornell-box/cornell-box.gltf 2>/dev/null | sed -n 's/^a
   echo
 } > "$md"
 
-scene_block() { # name width height ref-seconds
-  local name=$1 w=$2 h=$3 rt=$4
+scene_block() { # name width height ref-seconds [ref-integrator integrators heading note]
+  local name=$1 w=$2 h=$3 rt=$4 ri=${5:-bdpt} ints=${6:-pt,lt,bdpt}
+  local heading=${7:-"## $1 (${2}×${3}), PT vs LT vs BDPT"} note=${8:-}
   local gltf=scenes/$name/$name.gltf
-  $D reference "$gltf" -o "$TMP/$name-ref.exr" --width "$w" --height "$h" --integrator bdpt --time "$rt" --seed 1000 2>&1 | tail -1 > "$TMP/$name-ref.txt"
-  $D converge "$gltf" --reference "$TMP/$name-ref.exr" --width "$w" --height "$h" --seconds "$SECONDS_PER_SERIES" --out "$TMP/$name" > "$TMP/$name-table.txt" 2>/dev/null
+  $D reference "$gltf" -o "$TMP/$name-ref.exr" --width "$w" --height "$h" --integrator "$ri" --time "$rt" --seed 1000 2>&1 | tail -1 > "$TMP/$name-ref.txt"
+  $D converge "$gltf" --reference "$TMP/$name-ref.exr" --width "$w" --height "$h" --integrators "$ints" \
+     --seconds "$SECONDS_PER_SERIES" --out "$TMP/$name" > "$TMP/$name-table.txt" 2>/dev/null
   cp "$TMP/$name/convergence.png" "$OUT/$name-convergence.png"
   cp "$TMP/$name/equal_time.png" "$OUT/$name-equal-time.png"
   cp "$TMP/$name/convergence.csv" "$OUT/$name-convergence.csv"
   {
-    echo "## $name (${w}×${h}), PT vs LT vs BDPT"
+    echo "$heading"
     echo
-    echo "Reference: $(cat "$TMP/$name-ref.txt" | sed 's/^reference [^ ]* //')"
+    echo "Reference: $ri, $(sed 's/^reference [^ ]* //' "$TMP/$name-ref.txt").${note:+ $note}"
     echo
     echo '```'
     cat "$TMP/$name-table.txt"
@@ -48,28 +50,8 @@ scene_block() { # name width height ref-seconds
   } >> "$md"
 }
 
-merge_block() { # name ref-integrator ref-seconds why
-  local name=$1 ri=$2 rt=$3 why=$4
-  local gltf=scenes/$name/$name.gltf
-  $D reference "$gltf" -o "$TMP/$name-ref.exr" --width 96 --height 72 --integrator "$ri" --time "$rt" --seed 1000 2>&1 | tail -1 > "$TMP/$name-ref.txt"
-  $D converge "$gltf" --reference "$TMP/$name-ref.exr" --width 96 --height 72 --integrators pt,bdpt,vcm \
-     --seconds "$SECONDS_PER_SERIES" --out "$TMP/$name" > "$TMP/$name-table.txt" 2>/dev/null
-  cp "$TMP/$name/convergence.png" "$OUT/$name-convergence.png"
-  cp "$TMP/$name/equal_time.png" "$OUT/$name-equal-time.png"
-  cp "$TMP/$name/convergence.csv" "$OUT/$name-convergence.csv"
-  {
-    echo "### $name"
-    echo
-    echo "Reference: $ri, $(sed 's/^reference [^ ]* //' "$TMP/$name-ref.txt"). $why"
-    echo
-    echo '```'
-    cat "$TMP/$name-table.txt"
-    echo '```'
-    echo
-    echo "![$name convergence](../$OUT/$name-convergence.png)"
-    echo "![$name equal time](../$OUT/$name-equal-time.png)"
-    echo
-  } >> "$md"
+merge_block() { # name ref-integrator ref-seconds note: PT, BDPT and VCM at 96×72
+  scene_block "$1" 96 72 "$3" "$2" pt,bdpt,vcm "### $1" "$4"
 }
 
 consistency_block() { # VCM's bias falls with iterations where connections sample everything

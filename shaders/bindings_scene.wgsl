@@ -6,7 +6,7 @@
 @group(0) @binding(1) var nodes: texture_storage_2d<rgba32uint, read>;
 @group(0) @binding(2) var tri_verts: texture_storage_2d<rgba32uint, read>;
 const DATA_ROW_SHIFT: u32 = 12u;
-// Materials: seven texels each; lights: five.
+// Materials: seven texels each; lights: five (fields in order; tests/layout.rs pins the sizes).
 @group(0) @binding(3) var materials: texture_storage_2d<rgba32uint, read>;
 @group(0) @binding(4) var lights: texture_storage_2d<rgba32uint, read>;
 // The light alias table: one AliasEntry per two words (data_pair).

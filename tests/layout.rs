@@ -97,3 +97,16 @@ fn shared_constants_match() {
         assert_eq!(value(name), v as u64, "{name}");
     }
 }
+
+/// `load_node`, `load_material` and `load_light` (shaders/bindings_scene.wgsl) read these records
+/// from data textures field by field, 16 bytes a texel: a changed size means they must change too.
+#[test]
+fn data_texture_records_have_the_texel_counts_the_loaders_read() {
+    use duality::gpu::layout::{Light, Material, TexInfo, TexRef};
+    assert_eq!(std::mem::size_of::<duality::bvh::wide::Bvh4Node>(), 8 * 16);
+    assert_eq!(std::mem::size_of::<Material>(), 7 * 16);
+    assert_eq!(std::mem::size_of::<Light>(), 5 * 16);
+    assert_eq!(std::mem::size_of::<TexRef>(), 2 * 16);
+    assert_eq!(std::mem::size_of::<TexInfo>(), 16);
+    assert_eq!(std::mem::size_of::<duality::gpu::layout::AliasEntry>(), 8);
+}
