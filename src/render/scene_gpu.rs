@@ -69,11 +69,11 @@ pub fn data_texture_capacity(gpu: &Gpu) -> u64 {
     DATA_ROW as u64 * gpu.limits.max_texture_dimension_2d as u64 * 16
 }
 
-/// Read-only scene data that every ray reads (BVH nodes, triangles, materials, lights) as a
-/// read-only Rgba32Uint storage texture, DATA_ROW texels a row, texel i at (i mod DATA_ROW,
-/// i / DATA_ROW). On lavapipe an image load is one vector gather where a storage-buffer load runs
-/// lane by lane, with a bounds check per component (docs/performance.md: 2.7 → 1.0 ns per vec4
-/// load); on GPUs it goes through the texture path, as Aila & Laine (2009) fetched BVH nodes. A
+/// A read-only table of the scene (BVH nodes, triangles, materials, lights, alias tables,
+/// normals, uvs, texels, ...) as a read-only Rgba32Uint storage texture, DATA_ROW texels a row,
+/// texel i at (i mod DATA_ROW, i / DATA_ROW). On lavapipe an image load is one vector gather where
+/// a storage-buffer load runs lane by lane, with a bounds check per component
+/// (docs/performance.md: 2.8 → 1.0 ns per vec4 load); on GPUs it goes through the texture path, as Aila & Laine (2009) fetched BVH nodes. A
 /// texture's size is bounded by its dimensions, not by the storage binding limit.
 fn data_texture<T: bytemuck::Pod>(gpu: &Gpu, label: &str, data: &[T], scene: &Scene) -> Result<wgpu::Texture> {
     // Any 4-byte-aligned records, packed four words a texel (the shaders' data_word, data_pair).
@@ -346,14 +346,15 @@ impl SceneGpu {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        // (binding, buffer): bindings 6 (normals) and 7–9 (environment) exist only with the feature.
+        // (binding, data texture): 6 (normals), 7–9 (environment) and 10–14 (textures, normal
+        // maps) exist only with the feature.
         let mut data_textures = vec![
             (1, data_texture(gpu, "bvh nodes", &wide.nodes, scene)?),
             (2, data_texture(gpu, "triangle vertices", &verts, scene)?),
             (3, data_texture(gpu, "materials", &materials, scene)?),
             (4, data_texture(gpu, "lights", &lights, scene)?),
+            (5, data_texture(gpu, "light alias table", &alias, scene)?),
         ];
-        data_textures.push((5, data_texture(gpu, "light alias table", &alias, scene)?));
         if features.shading_normals {
             let normals: Vec<[f32; 4]> = bvh
                 .order
