@@ -9,7 +9,7 @@ const DATA_ROW_SHIFT: u32 = 12u;
 // Materials: seven texels each; lights: five (fields in order; tests/layout.rs pins the sizes).
 @group(0) @binding(3) var materials: texture_storage_2d<rgba32uint, read>;
 @group(0) @binding(4) var lights: texture_storage_2d<rgba32uint, read>;
-// The light alias table: one AliasEntry per two words (data_pair).
+// The light alias table: one AliasEntry per two words (alias_entry).
 @group(0) @binding(5) var light_alias: texture_storage_2d<rgba32uint, read>;
 
 fn data_texel(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec4u {
@@ -26,6 +26,12 @@ fn data_word(t: texture_storage_2d<rgba32uint, read>, i: u32) -> u32 {
 fn data_pair(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec2u {
     let v = data_texel(t, i >> 1u);
     return select(v.xy, v.zw, (i & 1u) == 1u);
+}
+
+// Entry i of an alias table (the lights', the environment's): two words.
+fn alias_entry(t: texture_storage_2d<rgba32uint, read>, i: u32) -> AliasEntry {
+    let e = data_pair(t, i);
+    return AliasEntry(bitcast<f32>(e.x), e.y);
 }
 
 fn tri_texel(tri: u32, k: u32) -> vec4f {

@@ -1,7 +1,7 @@
 // The environment: an equirectangular map of radiance at infinity (a constant background is a
 // 1×1 map), importance-sampled ∝ (average radiance × sin θ) per texel through an alias table.
 // Direction (x, y, z) ↔ u = 0.5 + atan2(x, −z) / 2π, v = acos(y) / π (scene-semantics.md).
-// Data textures: radiance texels (one texel each), the texels' alias table (data_pair) and pmf
+// Data textures: radiance texels (one texel each), the texels' alias table (alias_entry) and pmf
 // (data_word).
 @group(0) @binding(7) var env_texels: texture_storage_2d<rgba32uint, read>;
 @group(0) @binding(8) var env_alias: texture_storage_2d<rgba32uint, read>;
@@ -59,8 +59,8 @@ fn env_sample(u: vec3f) -> vec4f {
     // Alias table over texels (same scheme as sample_alias over lights).
     let xa = u.x * f32(n);
     let i0 = min(u32(xa), n - 1u);
-    let e = data_pair(env_alias, i0);
-    let i = select(e.y, i0, min(xa - f32(i0), 0.99999994) < bitcast<f32>(e.x));
+    let e = alias_entry(env_alias, i0);
+    let i = select(e.alias_index, i0, min(xa - f32(i0), 0.99999994) < e.q);
     let tx = i % globals.env_width;
     let ty = i / globals.env_width;
     let uv = vec2f((f32(tx) + u.y) / f32(globals.env_width), (f32(ty) + u.z) / f32(globals.env_height));

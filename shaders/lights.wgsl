@@ -10,8 +10,8 @@ fn sample_alias(u: f32, n: u32) -> u32 {
     let x = u * f32(n);
     let i = min(u32(x), n - 1u);
     let up = min(x - f32(i), 0.99999994);
-    let e = data_pair(light_alias, i);
-    return select(e.y, i, up < bitcast<f32>(e.x));
+    let e = alias_entry(light_alias, i);
+    return select(e.alias_index, i, up < e.q);
 }
 
 

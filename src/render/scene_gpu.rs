@@ -29,8 +29,6 @@ pub struct SceneGpu {
     pub layout: wgpu::BindGroupLayout,
     pub bind_group: wgpu::BindGroup,
     pub globals: wgpu::Buffer,
-    /// The scene's data textures (`data_texture`).
-    textures: Vec<wgpu::Texture>,
 }
 
 fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -437,7 +435,6 @@ impl SceneGpu {
         group_entries.extend(views.iter().map(|(i, v)| wgpu::BindGroupEntry { binding: *i, resource: wgpu::BindingResource::TextureView(v) }));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
         drop(group_entries);
-        let textures = data_textures.into_iter().map(|(_, t)| t).collect();
         Ok(SceneGpu {
             tri_count: bvh.triangles.len() as u32,
             wide_nodes: wide.nodes.len() as u32,
@@ -445,7 +442,7 @@ impl SceneGpu {
             wide_stack: wide.stack_need,
             radiance_scale,
             scene_radius: scene.bounding_sphere().1,
-            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, textures })
+            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals })
     }
 
     /// Modules that depend on the scene's features (composition; see gpu/shader.rs).
@@ -472,9 +469,5 @@ impl SceneGpu {
             ("HAS_THIN", b(self.features.thin_dielectric)),
             ("HAS_ABSORPTION", b(self.features.absorption)),
         ]
-    }
-
-    pub fn data_bytes(&self) -> u64 {
-        self.textures.iter().map(|t| t.width() as u64 * t.height() as u64 * 16).sum()
     }
 }
