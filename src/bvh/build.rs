@@ -1,8 +1,13 @@
-//! Binned SAH build (Wald 2007): 16 bins per axis (4 for nodes of ≤ 12), all three axes binned in one pass; large
-//! nodes binned and subtrees built in parallel with rayon where they are large enough to pay.
+//! Binned SAH build (Wald 2007): 16 bins per axis (4 for nodes of ≤ 12), all three axes binned in
+//! one pass; large nodes binned in parallel chunks and subtrees built in parallel with rayon.
+//! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
+//! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp,
+//! a two-sided (Hoare) partition that also gathers both sides' bounds, and subtrees below the
+//! parallel threshold written straight into flat node arrays.
 
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec4};
+use rayon::prelude::*;
 use std::time::Instant;
 
 const BINS: usize = 16;
@@ -11,24 +16,32 @@ const BINS: usize = 16;
 const SMALL_BINS: usize = 4;
 const SMALL_NODE: usize = 12;
 const MAX_LEAF: usize = 8;
+/// Subtrees at least this large are built as two rayon tasks; smaller ones in one flat array.
 const PARALLEL_THRESHOLD: usize = 4096;
-/// Nodes with at least this many primitives are binned in parallel chunks.
+/// Nodes with at least this many primitives are binned and partitioned in parallel chunks.
 const PARALLEL_BINNING: usize = 1 << 16;
+/// Scene indices up to 0x6000_0000 stay normal floats (exponent field 0x20..0xDF) with this bias.
+const INDEX_BIAS: u32 = 0x1000_0000;
 
-/// Bounds in SIMD lanes (Vec3A: 16-byte aligned, min/max in one instruction each).
+/// Bounds in SIMD lanes (the fourth lane is ignored by every use).
 #[derive(Clone, Copy)]
 struct Aabb {
-    lo: Vec3A,
-    hi: Vec3A,
+    lo: Vec4,
+    hi: Vec4,
 }
 
 impl Aabb {
-    const EMPTY: Aabb = Aabb { lo: Vec3A::splat(f32::INFINITY), hi: Vec3A::splat(f32::NEG_INFINITY) };
+    const EMPTY: Aabb = Aabb {
+        lo: Vec4::splat(f32::INFINITY),
+        hi: Vec4::splat(f32::NEG_INFINITY),
+    };
+    #[inline(always)]
     fn grow(&mut self, o: &Aabb) {
         self.lo = self.lo.min(o.lo);
         self.hi = self.hi.max(o.hi);
     }
-    fn grow_point(&mut self, p: Vec3A) {
+    #[inline(always)]
+    fn grow_point(&mut self, p: Vec4) {
         self.lo = self.lo.min(p);
         self.hi = self.hi.max(p);
     }
@@ -42,34 +55,94 @@ impl Aabb {
     }
 }
 
-/// A primitive's bounds (its centroid is their midpoint, recomputed where needed: 48 bytes
-/// moved per partition step instead of 64).
+/// A primitive reference: its bounds, with its scene index in `bounds.lo.w` (as bits, offset by
+/// `INDEX_BIAS` so that the lane holds a normal float: arithmetic on the whole vector never meets a
+/// denormal, which costs x86 a microcode assist). The centroid is used doubled (`lo + hi`), which
+/// bins the same as the centroid at half the scale.
+#[derive(Clone, Copy)]
 struct Prim {
     bounds: Aabb,
-    index: u32,
 }
 
 impl Prim {
-    fn centroid(&self) -> Vec3A {
-        0.5 * (self.bounds.lo + self.bounds.hi)
+    #[inline(always)]
+    fn centroid2(&self) -> Vec4 {
+        self.bounds.lo + self.bounds.hi
+    }
+    fn index(&self) -> u32 {
+        self.bounds.lo.w.to_bits() - INDEX_BIAS
     }
 }
 
-enum Node {
-    Leaf { bounds: Aabb, first: usize, count: usize },
-    Interior { bounds: Aabb, children: Box<(Node, Node)> },
+/// Where a doubled centroid falls among `B` bins starting at `lo2` (doubled), `scale` bins per
+/// doubled unit: the same arithmetic in binning and partition, so every primitive goes to the
+/// side it was binned on. NaN and negative values go to bin 0, values past the end to the last.
+#[derive(Clone, Copy)]
+struct Binner {
+    lo2: Vec4,
+    scale: Vec4,
+    last: f32,
+}
+
+impl Binner {
+    fn new(cbounds: &Aabb, bins: usize) -> Binner {
+        let extent2 = 2.0 * (cbounds.hi - cbounds.lo);
+        let scale = Vec4::select(
+            extent2.cmpgt(Vec4::ZERO),
+            Vec4::splat(bins as f32) / extent2,
+            Vec4::ZERO,
+        );
+        // The fourth lane (the index) bins nowhere.
+        Binner {
+            lo2: (2.0 * cbounds.lo).truncate().extend(0.0),
+            scale: scale.truncate().extend(0.0),
+            last: (bins - 1) as f32,
+        }
+    }
+    #[inline(always)]
+    fn bins(&self, p: &Prim) -> [usize; 3] {
+        let b = (p.centroid2() - self.lo2) * self.scale;
+        let k = |x: f32| {
+            let x = if x > 0.0 { x.min(self.last) } else { 0.0 };
+            // SAFETY: x is in [0, last], finite and not NaN.
+            unsafe { x.to_int_unchecked::<u32>() as usize }
+        };
+        [k(b.x), k(b.y), k(b.z)]
+    }
+}
+
+/// Flattened subtrees: a sequential subtree is built straight into its own node array (child
+/// links relative to the array's start); parallel levels link arrays in a small tree that
+/// `flatten` copies out once.
+enum Part {
+    Flat(Vec<BvhNode>),
+    Split {
+        node: BvhNode,
+        children: Box<(Part, Part)>,
+    },
 }
 
 /// Builds the BVH over `triangles` (scene order).
 pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
     let start = Instant::now();
+    assert!(
+        triangles.len() < (0x6000_0000) as usize,
+        "BVH over {} triangles: at most 1.6 G",
+        triangles.len()
+    );
     let mut prims: Vec<Prim> = triangles
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(i, t)| {
-            let mut b = Aabb::EMPTY;
-            t.iter().for_each(|p| b.grow_point(Vec3A::from(*p)));
-            Prim { bounds: b, index: i as u32 }
+            let p = t.map(|v| v.extend(0.0));
+            let lo = p[0].min(p[1]).min(p[2]);
+            let hi = p[0].max(p[1]).max(p[2]);
+            Prim {
+                bounds: Aabb {
+                    lo: lo.truncate().extend(f32::from_bits(i as u32 + INDEX_BIAS)),
+                    hi,
+                },
+            }
         })
         .collect();
     let mut nodes = Vec::new();
@@ -77,21 +150,25 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         let (bounds, cbounds) = extent(&prims);
         let root = build_range(&mut prims, 0, 0, bounds, cbounds);
         nodes.reserve(2 * triangles.len());
-        flatten(&root, &mut nodes);
+        flatten(root, &mut nodes);
     }
-    let order: Vec<u32> = prims.iter().map(|p| p.index).collect();
-    let tris = order.iter().map(|&i| triangles[i as usize]).collect();
-    Bvh { nodes, triangles: tris, order, build_seconds: start.elapsed().as_secs_f64() }
+    let order: Vec<u32> = prims.par_iter().map(|p| p.index()).collect();
+    let tris = order.par_iter().map(|&i| triangles[i as usize]).collect();
+    Bvh {
+        nodes,
+        triangles: tris,
+        order,
+        build_seconds: start.elapsed().as_secs_f64(),
+    }
 }
 
 /// Bounds and centroid bounds of a run of primitives (in parallel chunks when large).
 fn extent(prims: &[Prim]) -> (Aabb, Aabb) {
-    use rayon::prelude::*;
     let one = |c: &[Prim]| {
         let (mut b, mut cb) = (Aabb::EMPTY, Aabb::EMPTY);
         for p in c {
             b.grow(&p.bounds);
-            cb.grow_point(p.centroid());
+            cb.grow_point(0.5 * p.centroid2());
         }
         (b, cb)
     };
@@ -108,109 +185,191 @@ fn extent(prims: &[Prim]) -> (Aabb, Aabb) {
     )
 }
 
+fn leaf(bounds: &Aabb, first: usize, count: usize) -> BvhNode {
+    BvhNode {
+        lo: bounds.lo.truncate().into(),
+        left_or_first: first as u32,
+        hi: bounds.hi.truncate().into(),
+        count: count as u32,
+    }
+}
+
+fn interior(bounds: &Aabb) -> BvhNode {
+    BvhNode {
+        lo: bounds.lo.truncate().into(),
+        left_or_first: 0,
+        hi: bounds.hi.truncate().into(),
+        count: 0,
+    }
+}
+
+/// How a node is split: (number of primitives on the left, both sides' bounds and centroid
+/// bounds), or None for a leaf.
+type Split = Option<(usize, (Aabb, Aabb), (Aabb, Aabb))>;
+
 /// `bounds` and `cbounds` (the centroids' bounds) come from the parent's partition pass, so
 /// each level reads its primitives twice (binning, partition) rather than three times.
-fn build_range(prims: &mut [Prim], offset: usize, depth: usize, bounds: Aabb, cbounds: Aabb) -> Node {
+fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Split {
     let n = prims.len();
-    let leaf = Node::Leaf { bounds, first: offset, count: n };
     // The GPU stack holds MAX_DEPTH entries; past that a (slow but correct) big leaf.
     if n <= 1 || depth + 2 >= MAX_DEPTH {
-        return leaf;
+        return None;
     }
-    let extent_c = cbounds.hi - cbounds.lo;
     let nbins = if n <= SMALL_NODE { SMALL_BINS } else { BINS };
-    let split = if nbins == BINS { best_split::<BINS>(prims, &cbounds, bounds.area()) } else { best_split::<SMALL_BINS>(prims, &cbounds, bounds.area()) };
-    let (mid, sides) = match split {
-        Some((axis, bin, cost)) => {
-            let leaf_cost = INTERSECTION_COST * n as f32;
-            if n <= MAX_LEAF && cost >= leaf_cost {
-                return leaf;
-            }
-            let lo = cbounds.lo[axis];
-            let scale = nbins as f32 / extent_c[axis];
-            // The same arithmetic as `bin`, so every primitive goes to the side it was binned on.
-            partition(prims, |p| ((((p.centroid()[axis] - lo) * scale).max(0.0)) as usize).min(nbins - 1) <= bin)
-        }
-        None if n <= MAX_LEAF => return leaf,
-        // All centroids coincide: split by count so leaves stay small.
-        None => (n / 2, None),
-    };
-    let (mid, sides) = if mid == 0 || mid == n { (n / 2, None) } else { (mid, sides) };
-    let (left, right) = prims.split_at_mut(mid);
-    let ((lb, lcb), (rb, rcb)) = sides.unwrap_or_else(|| (extent(left), extent(right)));
-    let (l, r) = if n >= PARALLEL_THRESHOLD {
-        rayon::join(|| build_range(left, offset, depth + 1, lb, lcb), || build_range(right, offset + mid, depth + 1, rb, rcb))
+    let binner = Binner::new(cbounds, nbins);
+    let best = if nbins == BINS {
+        best_split::<BINS>(prims, &binner, cbounds, bounds.area())
     } else {
-        (build_range(left, offset, depth + 1, lb, lcb), build_range(right, offset + mid, depth + 1, rb, rcb))
+        best_split::<SMALL_BINS>(prims, &binner, cbounds, bounds.area())
     };
-    Node::Interior { bounds, children: Box::new((l, r)) }
+    let parted = match best {
+        Some((axis, bin, cost)) => {
+            if n <= MAX_LEAF && cost >= INTERSECTION_COST * n as f32 {
+                return None;
+            }
+            let (mid, l, r) = partition(prims, &binner, axis, bin);
+            (mid != 0 && mid != n).then_some((mid, l, r))
+        }
+        None if n <= MAX_LEAF => return None,
+        None => None,
+    };
+    // All centroids coincide (or one side came out empty): split by count so leaves stay small.
+    Some(parted.unwrap_or_else(|| {
+        let (l, r) = prims.split_at(n / 2);
+        (n / 2, extent(l), extent(r))
+    }))
+}
+
+fn build_range(
+    prims: &mut [Prim],
+    offset: usize,
+    depth: usize,
+    bounds: Aabb,
+    cbounds: Aabb,
+) -> Part {
+    if prims.len() < PARALLEL_THRESHOLD {
+        let mut out = Vec::with_capacity(2 * prims.len());
+        build_flat(prims, offset, depth, &bounds, &cbounds, &mut out);
+        return Part::Flat(out);
+    }
+    match split(prims, depth, &bounds, &cbounds) {
+        None => Part::Flat(vec![leaf(&bounds, offset, prims.len())]),
+        Some((mid, (lb, lcb), (rb, rcb))) => {
+            let (left, right) = prims.split_at_mut(mid);
+            let children = rayon::join(
+                || build_range(left, offset, depth + 1, lb, lcb),
+                || build_range(right, offset + mid, depth + 1, rb, rcb),
+            );
+            Part::Split {
+                node: interior(&bounds),
+                children: Box::new(children),
+            }
+        }
+    }
+}
+
+/// Builds a subtree depth-first into `out` (interior nodes' second-child links are indices into
+/// `out`, which `flatten` rebases).
+fn build_flat(
+    prims: &mut [Prim],
+    offset: usize,
+    depth: usize,
+    bounds: &Aabb,
+    cbounds: &Aabb,
+    out: &mut Vec<BvhNode>,
+) {
+    match split(prims, depth, bounds, cbounds) {
+        None => out.push(leaf(bounds, offset, prims.len())),
+        Some((mid, (lb, lcb), (rb, rcb))) => {
+            let idx = out.len();
+            out.push(interior(bounds));
+            let (left, right) = prims.split_at_mut(mid);
+            build_flat(left, offset, depth + 1, &lb, &lcb, out);
+            out[idx].left_or_first = out.len() as u32;
+            build_flat(right, offset + mid, depth + 1, &rb, &rcb, out);
+        }
+    }
 }
 
 /// Per-axis bins: bounds and counts of the primitives whose centroid falls in each bin.
-type Bins<const B: usize> = [[(Aabb, usize); B]; 3];
-
-/// Bins a run of primitives on all three axes in one pass over them.
-fn bin<const B: usize>(prims: &[Prim], lo: Vec3A, scale: Vec3A) -> Bins<B> {
-    let mut bins = [[(Aabb::EMPTY, 0usize); B]; 3];
-    for p in prims {
-        let b = ((p.centroid() - lo) * scale).max(Vec3A::ZERO);
-        for axis in 0..3 {
-            let k = (b[axis] as usize).min(B - 1);
-            let bin = &mut bins[axis][k];
-            bin.0.grow(&p.bounds);
-            bin.1 += 1;
-        }
-    }
-    bins
+struct Bins<const B: usize> {
+    bounds: [[Aabb; B]; 3],
+    count: [[u32; B]; 3],
 }
 
-fn merge<const B: usize>(mut a: Bins<B>, b: Bins<B>) -> Bins<B> {
-    for axis in 0..3 {
-        for k in 0..B {
-            a[axis][k].0.grow(&b[axis][k].0);
-            a[axis][k].1 += b[axis][k].1;
+impl<const B: usize> Bins<B> {
+    fn new() -> Self {
+        Bins {
+            bounds: [[Aabb::EMPTY; B]; 3],
+            count: [[0; B]; 3],
         }
     }
-    a
+    /// Bins a run of primitives on all three axes in one pass over them.
+    fn fill(mut self, prims: &[Prim], binner: &Binner) -> Self {
+        for p in prims {
+            let k = binner.bins(p);
+            for axis in 0..3 {
+                self.bounds[axis][k[axis]].grow(&p.bounds);
+                self.count[axis][k[axis]] += 1;
+            }
+        }
+        self
+    }
+    fn merge(mut self, b: Self) -> Self {
+        for axis in 0..3 {
+            for k in 0..B {
+                self.bounds[axis][k].grow(&b.bounds[axis][k]);
+                self.count[axis][k] += b.count[axis][k];
+            }
+        }
+        self
+    }
 }
 
 /// Best (axis, last bin of the left side, SAH cost) over B bins on each axis, all three binned
 /// in one pass. Large nodes are binned in parallel chunks (bins merge exactly: the result does
 /// not depend on the chunking).
-fn best_split<const B: usize>(prims: &[Prim], cbounds: &Aabb, parent_area: f32) -> Option<(usize, usize, f32)> {
-    use rayon::prelude::*;
-    let extent = cbounds.hi - cbounds.lo;
-    let scale = Vec3A::select(extent.cmpgt(Vec3A::ZERO), Vec3A::splat(B as f32) / extent, Vec3A::ZERO);
+fn best_split<const B: usize>(
+    prims: &[Prim],
+    binner: &Binner,
+    cbounds: &Aabb,
+    parent_area: f32,
+) -> Option<(usize, usize, f32)> {
     let all = if prims.len() >= PARALLEL_BINNING {
-        prims.par_chunks(PARALLEL_BINNING / 4).map(|c| bin::<B>(c, cbounds.lo, scale)).reduce(|| [[(Aabb::EMPTY, 0usize); B]; 3], merge)
+        prims
+            .par_chunks(PARALLEL_BINNING / 4)
+            .map(|c| Bins::<B>::new().fill(c, binner))
+            .reduce(Bins::new, Bins::merge)
     } else {
-        bin::<B>(prims, cbounds.lo, scale)
+        Bins::<B>::new().fill(prims, binner)
     };
+    let extent = cbounds.hi - cbounds.lo;
     let mut best: Option<(usize, usize, f32)> = None;
     for axis in 0..3 {
         if !(extent[axis] > 0.0) {
             continue;
         }
-        let bins = &all[axis];
+        let (bins, counts) = (&all.bounds[axis], &all.count[axis]);
         // Sweep from the right to get areas and counts of every right side.
         let mut right_area = [0f32; B];
-        let mut right_count = [0usize; B];
+        let mut right_count = [0u32; B];
         let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
         for i in (1..B).rev() {
-            acc.grow(&bins[i].0);
-            cnt += bins[i].1;
+            acc.grow(&bins[i]);
+            cnt += counts[i];
             right_area[i] = acc.area();
             right_count[i] = cnt;
         }
         let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
         for i in 0..B - 1 {
-            acc.grow(&bins[i].0);
-            cnt += bins[i].1;
+            acc.grow(&bins[i]);
+            cnt += counts[i];
             if cnt == 0 || right_count[i + 1] == 0 {
                 continue;
             }
             let cost = TRAVERSAL_COST
-                + INTERSECTION_COST * (cnt as f32 * acc.area() + right_count[i + 1] as f32 * right_area[i + 1])
+                + INTERSECTION_COST
+                    * (cnt as f32 * acc.area() + right_count[i + 1] as f32 * right_area[i + 1])
                     / parent_area.max(f32::MIN_POSITIVE);
             if best.is_none_or(|b| cost < b.2) {
                 best = Some((axis, i, cost));
@@ -220,44 +379,65 @@ fn best_split<const B: usize>(prims: &[Prim], cbounds: &Aabb, parent_area: f32) 
     best
 }
 
-/// Each side's bounds and centroid bounds, gathered by the partition pass.
-type Sides = Option<((Aabb, Aabb), (Aabb, Aabb))>;
-
-/// In-place partition; returns the number of elements for which `left` holds, and both sides'
-/// bounds and centroid bounds.
-fn partition(prims: &mut [Prim], left: impl Fn(&Prim) -> bool) -> (usize, Sides) {
+/// Two-sided in-place partition (Hoare): primitives binned at or below `bin` on `axis` go left.
+/// Returns the left count and both sides' bounds and centroid bounds.
+fn partition(
+    prims: &mut [Prim],
+    binner: &Binner,
+    axis: usize,
+    bin: usize,
+) -> (usize, (Aabb, Aabb), (Aabb, Aabb)) {
+    let left = |p: &Prim| binner.bins(p)[axis] <= bin;
     let (mut lb, mut lcb, mut rb, mut rcb) = (Aabb::EMPTY, Aabb::EMPTY, Aabb::EMPTY, Aabb::EMPTY);
-    let mut i = 0;
-    for j in 0..prims.len() {
-        let c = prims[j].centroid();
-        if left(&prims[j]) {
-            lb.grow(&prims[j].bounds);
-            lcb.grow_point(c);
-            prims.swap(i, j);
+    let (mut i, mut j) = (0, prims.len());
+    loop {
+        while i < j && left(&prims[i]) {
+            lb.grow(&prims[i].bounds);
+            lcb.grow_point(prims[i].centroid2());
             i += 1;
-        } else {
-            rb.grow(&prims[j].bounds);
-            rcb.grow_point(c);
         }
+        while i < j && !left(&prims[j - 1]) {
+            rb.grow(&prims[j - 1].bounds);
+            rcb.grow_point(prims[j - 1].centroid2());
+            j -= 1;
+        }
+        if i >= j {
+            break;
+        }
+        prims.swap(i, j - 1);
+        lb.grow(&prims[i].bounds);
+        lcb.grow_point(prims[i].centroid2());
+        rb.grow(&prims[j - 1].bounds);
+        rcb.grow_point(prims[j - 1].centroid2());
+        i += 1;
+        j -= 1;
     }
-    (i, Some(((lb, lcb), (rb, rcb))))
+    let half = |b: Aabb| Aabb {
+        lo: 0.5 * b.lo,
+        hi: 0.5 * b.hi,
+    };
+    (i, (lb, half(lcb)), (rb, half(rcb)))
 }
 
-fn flatten(node: &Node, out: &mut Vec<BvhNode>) -> usize {
-    let idx = out.len();
-    match node {
-        Node::Leaf { bounds, first, count } => out.push(BvhNode {
-            lo: bounds.lo.into(),
-            left_or_first: *first as u32,
-            hi: bounds.hi.into(),
-            count: *count as u32,
-        }),
-        Node::Interior { bounds, children } => {
-            out.push(BvhNode { lo: bounds.lo.into(), left_or_first: 0, hi: bounds.hi.into(), count: 0 });
-            flatten(&children.0, out);
-            let right = flatten(&children.1, out);
-            out[idx].left_or_first = right as u32;
+/// Copies the parts out depth-first, rebasing each flat array's interior links.
+fn flatten(part: Part, out: &mut Vec<BvhNode>) {
+    match part {
+        Part::Flat(nodes) => {
+            let base = out.len() as u32;
+            out.extend(nodes.into_iter().map(|mut n| {
+                if !n.is_leaf() {
+                    n.left_or_first += base;
+                }
+                n
+            }));
+        }
+        Part::Split { node, children } => {
+            let idx = out.len();
+            out.push(node);
+            let (l, r) = *children;
+            flatten(l, out);
+            out[idx].left_or_first = out.len() as u32;
+            flatten(r, out);
         }
     }
-    idx
 }

@@ -62,19 +62,27 @@ impl Bvh {
 /// A node popped from an empty stack pushes its m interior children, then each child is popped
 /// with at most m − 1 siblings still below it: need = max(m, m − 1 + max need of a child).
 fn emit(nodes: &[BvhNode], b: usize, out: &mut Vec<Bvh4Node>) -> (u32, u32) {
-    let mut kids: Vec<usize> = if nodes[b].is_leaf() { vec![b] } else { vec![b + 1, nodes[b].left_or_first as usize] };
-    while kids.len() < 4 {
-        let open = kids
-            .iter()
-            .enumerate()
-            .filter(|(_, &k)| !nodes[k].is_leaf())
-            .max_by(|a, b| area(&nodes[*a.1]).total_cmp(&area(&nodes[*b.1])))
-            .map(|(i, _)| i);
-        let Some(i) = open else { break };
-        let k = kids.swap_remove(i);
-        kids.push(k + 1);
-        kids.push(nodes[k].left_or_first as usize);
+    let (mut kids, mut m) = ([b, 0, 0, 0], 1);
+    if !nodes[b].is_leaf() {
+        (kids[0], kids[1], m) = (b + 1, nodes[b].left_or_first as usize, 2);
     }
+    while m < 4 {
+        // The interior child of largest area (the last of equals, as `max_by` picks).
+        let mut open: Option<(usize, f32)> = None;
+        for (i, &k) in kids[..m].iter().enumerate() {
+            if !nodes[k].is_leaf() && open.is_none_or(|(_, a)| area(&nodes[k]) >= a) {
+                open = Some((i, area(&nodes[k])));
+            }
+        }
+        let Some((i, _)) = open else { break };
+        let k = kids[i];
+        // As `swap_remove` and two pushes did: the slot order is part of the layout.
+        kids[i] = kids[m - 1];
+        kids[m - 1] = k + 1;
+        kids[m] = nodes[k].left_or_first as usize;
+        m += 1;
+    }
+    let kids = &kids[..m];
     let idx = out.len();
     out.push(Bvh4Node { count: [EMPTY_SLOT; 4], ..Default::default() });
     let mut node = out[idx];
