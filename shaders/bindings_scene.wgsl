@@ -1,35 +1,39 @@
 // Group 0: the scene, read-only.
 @group(0) @binding(0) var<uniform> globals: Globals;
-// Data textures (src/render/scene_gpu.rs `data_texture`): texel i at (i mod 2^DATA_ROW_SHIFT, i >>
-// DATA_ROW_SHIFT). Nodes: eight texels each (Bvh4Node's fields in order). Triangles: three texels
+// Data textures (src/render/scene_gpu.rs `data_texture`): texel i in row r = i >> DATA_ROW_SHIFT,
+// at (i mod 2^DATA_ROW_SHIFT, r mod 2^DATA_LAYER_SHIFT) of layer r >> DATA_LAYER_SHIFT. Nodes: eight texels each (Bvh4Node's fields in order). Triangles: three texels
 // each in BVH order, xyz vertices; v0.w = material id, v1.w = light id.
-@group(0) @binding(1) var nodes: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(2) var tri_verts: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(1) var nodes: texture_storage_2d_array<rgba32uint, read>;
+@group(0) @binding(2) var tri_verts: texture_storage_2d_array<rgba32uint, read>;
 const DATA_ROW_SHIFT: u32 = 12u;
 // Materials: seven texels each; lights: five (fields in order; tests/layout.rs pins the sizes).
-@group(0) @binding(3) var materials: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(4) var lights: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(3) var materials: texture_storage_2d_array<rgba32uint, read>;
+@group(0) @binding(4) var lights: texture_storage_2d_array<rgba32uint, read>;
 // The light alias table: one AliasEntry per two words (alias_entry).
-@group(0) @binding(5) var light_alias: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(5) var light_alias: texture_storage_2d_array<rgba32uint, read>;
 
-fn data_texel(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec4u {
-    return textureLoad(t, vec2u(i & ((1u << DATA_ROW_SHIFT) - 1u), i >> DATA_ROW_SHIFT));
+// Rows a layer (src/render/scene_gpu.rs `DataLayout`): the device's largest 2D texture height.
+override DATA_LAYER_SHIFT: u32 = 14u;
+
+fn data_texel(t: texture_storage_2d_array<rgba32uint, read>, i: u32) -> vec4u {
+    let row = i >> DATA_ROW_SHIFT;
+    return textureLoad(t, vec2u(i & ((1u << DATA_ROW_SHIFT) - 1u), row & ((1u << DATA_LAYER_SHIFT) - 1u)), row >> DATA_LAYER_SHIFT);
 }
 
 // Word i of a data texture (four a texel), and the two-word record i.
-fn data_word(t: texture_storage_2d<rgba32uint, read>, i: u32) -> u32 {
+fn data_word(t: texture_storage_2d_array<rgba32uint, read>, i: u32) -> u32 {
     let v = data_texel(t, i >> 2u);
     let k = i & 3u;
     return select(select(v.x, v.y, k == 1u), select(v.z, v.w, k == 3u), k >= 2u);
 }
 
-fn data_pair(t: texture_storage_2d<rgba32uint, read>, i: u32) -> vec2u {
+fn data_pair(t: texture_storage_2d_array<rgba32uint, read>, i: u32) -> vec2u {
     let v = data_texel(t, i >> 1u);
     return select(v.xy, v.zw, (i & 1u) == 1u);
 }
 
 // Entry i of an alias table (the lights', the environment's): two words.
-fn alias_entry(t: texture_storage_2d<rgba32uint, read>, i: u32) -> AliasEntry {
+fn alias_entry(t: texture_storage_2d_array<rgba32uint, read>, i: u32) -> AliasEntry {
     let e = data_pair(t, i);
     return AliasEntry(bitcast<f32>(e.x), e.y);
 }

@@ -3,9 +3,9 @@
 // Direction (x, y, z) ↔ u = 0.5 + atan2(x, −z) / 2π, v = acos(y) / π (scene-semantics.md).
 // Data textures: radiance texels (one texel each), the texels' alias table (alias_entry) and pmf
 // (data_word).
-@group(0) @binding(7) var env_texels: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(8) var env_alias: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(9) var env_pmf: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(7) var env_texels: texture_storage_2d_array<rgba32uint, read>;
+@group(0) @binding(8) var env_alias: texture_storage_2d_array<rgba32uint, read>;
+@group(0) @binding(9) var env_pmf: texture_storage_2d_array<rgba32uint, read>;
 
 const HAS_ENVIRONMENT: bool = true;
 

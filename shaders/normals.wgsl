@@ -1,5 +1,5 @@
 // Shading normals from glTF NORMAL, interpolated and renormalised (scene-semantics.md).
-@group(0) @binding(6) var tri_normals: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(6) var tri_normals: texture_storage_2d_array<rgba32uint, read>;
 
 fn tri_normal(k: u32) -> vec3f {
     return bitcast<vec4f>(data_texel(tri_normals, k)).xyz;

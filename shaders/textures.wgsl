@@ -4,12 +4,12 @@
 // sRGB decoded to linear before filtering (scene-semantics.md). uv (0, 0) is the image's
 // top-left corner; texel centres sit at (i + ½) / size.
 // Data textures: TexInfo (one texel each), the RGBA8 texels (data_word), uvs, TexRef (two texels).
-@group(0) @binding(10) var tex_info: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(11) var texels: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(10) var tex_info: texture_storage_2d_array<rgba32uint, read>;
+@group(0) @binding(11) var texels: texture_storage_2d_array<rgba32uint, read>;
 // Two vec4 per triangle and uv set: (u0, v0, u1, v1), (u2, v2, –, –); set 1 (when a texture
 // reads it) follows all of set 0.
-@group(0) @binding(12) var tri_uvs: texture_storage_2d<rgba32uint, read>;
-@group(0) @binding(13) var tex_refs: texture_storage_2d<rgba32uint, read>;
+@group(0) @binding(12) var tri_uvs: texture_storage_2d_array<rgba32uint, read>;
+@group(0) @binding(13) var tex_refs: texture_storage_2d_array<rgba32uint, read>;
 
 fn tri_uv(tri: u32, uv_set: u32, b1: f32, b2: f32) -> vec2f {
     let k = 2u * (uv_set * globals.tri_count + tri);

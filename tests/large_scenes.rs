@@ -2,6 +2,7 @@
 //! 128 MiB binding limit), so a scene of 3 M triangles (144 MiB of vertices) loads and renders
 //! instead of being refused, and renders what its geometry says: a tessellated floor in the left
 //! wall's colour over the white one gives the image of the box with that floor colour.
+//! Tables past one layer of a data texture are split across the layers of a 2D array texture.
 
 mod common;
 
@@ -46,5 +47,50 @@ fn three_million_triangles_render_past_the_storage_binding_limit() {
         let (mb, eb) = common::mean_and_sigma(&b, c, |_, y| y >= 12);
         let z = (mb - ma) / (ea * ea + eb * eb).sqrt();
         assert!(z.abs() < 4.0, "channel {c}: floor rows {mb:.5} with the tessellated floor, {ma:.5} with the floor recoloured (z = {z:.2})");
+    }
+}
+
+/// Tables larger than one layer of a data texture are split across the layers of a 2D array
+/// texture, up to the device's layer limit, instead of refused. Layers of one row (4096 texels)
+/// split these scenes' tables (triangles, nodes, shading normals, tangents, texels); the images
+/// must be bitwise those of one layer per table, for all three integrators.
+#[test]
+fn tables_split_across_layers_render_bitwise_the_same() {
+    use duality::render::SceneGpu;
+    let gpu = common::gpu();
+    let bits = |f: &duality::film::Film| f.sum.iter().flat_map(|v| v.to_array()).map(f32::to_bits).collect::<Vec<_>>();
+    // The textured box with its textures enlarged to 128² (nearest): 4 layers of texels.
+    let mut textured = common::load("scenes/textured-box/textured-box.gltf");
+    for t in textured.textures.iter_mut() {
+        let (w, h) = (t.width as usize, t.height as usize);
+        t.texels = (0..128 * 128).map(|i| t.texels[(i / 128) * h / 128 * w + (i % 128) * w / 128]).collect();
+        (t.width, t.height) = (128, 128);
+    }
+    for (path, scene, integrator) in [
+        ("cornell-spheres", common::load("scenes/cornell-spheres/cornell-spheres.gltf"), Integrator::Bdpt),
+        ("glass-sphere-area", common::load("scenes/glass-sphere-area/glass-sphere-area.gltf"), Integrator::Lt),
+        ("textured-box (128² textures)", textured, Integrator::Pt),
+    ] {
+        let split = SceneGpu::build(&gpu, &scene, false, Some(1)).unwrap();
+        assert!(split.data_layers > 1, "{path}: one-row layers must split some table (got {} layer)", split.data_layers);
+        assert_eq!(SceneGpu::build(&gpu, &scene, false, None).unwrap().data_layers, 1, "{path}: its tables fit one layer of the device's size");
+        let s = RenderSettings { width: 24, height: 16, integrator, max_depth: 5, seed: 3, ..Default::default() };
+        let (a, sa) = common::render(&gpu, &scene, s.clone(), 4);
+        let (b, sb) = common::render(&gpu, &scene, RenderSettings { data_layer_rows: Some(1), ..s }, 4);
+        common::assert_finite(&a, &sa);
+        common::assert_finite(&b, &sb);
+        assert!(a.sum.iter().any(|v| v.max_element() > 0.0), "{path}: the image is black");
+        assert!(bits(&a) == bits(&b), "{path} ({integrator:?}): the image changed when its tables were split across layers");
+    }
+}
+
+#[test]
+fn data_layer_rows_must_be_a_power_of_two_within_the_device() {
+    use duality::render::SceneGpu;
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    for bad in [0, 3, 1 << 30] {
+        let err = SceneGpu::build(&gpu, &scene, false, Some(bad)).err().map(|e| format!("{e:#}"));
+        assert!(err.as_deref().is_some_and(|e| e.contains("power of two")), "--data-layer-rows {bad}: {err:?}");
     }
 }

@@ -84,6 +84,11 @@ pub struct SettingsArgs {
     /// The merge radius of iteration i is r₀ · i^((α − 1)/2) (vcm, ppm).
     #[arg(long, default_value_t = 0.75)]
     pub radius_alpha: f32,
+    /// Rows per layer of the scene's data textures, a power of two [default: the device's largest
+    /// 2D texture]. Tables larger than a layer are split across layers; small values split small
+    /// scenes too (what the tests use to check the split).
+    #[arg(long)]
+    pub data_layer_rows: Option<u32>,
 }
 
 impl SettingsArgs {
@@ -124,6 +129,7 @@ impl SettingsArgs {
             aovs: false,
             radius: self.radius,
             radius_alpha: self.radius_alpha,
+            data_layer_rows: self.data_layer_rows,
         })
     }
 }

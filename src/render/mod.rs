@@ -174,6 +174,9 @@ pub struct RenderSettings {
     pub radius_alpha: f32,
     /// Build the stages with traversal counters (node visits, triangle tests: `Stats`).
     pub count_traversal: bool,
+    /// Rows per layer of the scene's data textures (`--data-layer-rows`, a power of two); `None`:
+    /// the device's largest. Smaller layers split even small tables across layers (for tests).
+    pub data_layer_rows: Option<u32>,
 }
 
 impl Default for RenderSettings {
@@ -194,6 +197,7 @@ impl Default for RenderSettings {
             sample_offset: 0,
             aovs: false,
             count_traversal: false,
+            data_layer_rows: None,
             radius: None,
             radius_alpha: 0.75,
         }

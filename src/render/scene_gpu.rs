@@ -29,6 +29,10 @@ pub struct SceneGpu {
     pub layout: wgpu::BindGroupLayout,
     pub bind_group: wgpu::BindGroup,
     pub globals: wgpu::Buffer,
+    /// How the data textures are split into rows and layers (the shaders' DATA_LAYER_SHIFT).
+    pub data_layout: DataLayout,
+    /// Layers of the most-split table (1 when every table fits one layer).
+    pub data_layers: u32,
 }
 
 fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -61,43 +65,84 @@ pub(crate) fn bind_all(device: &wgpu::Device, label: &str, layout: &wgpu::BindGr
 /// Texels per row of a data texture (`shaders/bindings_scene.wgsl` DATA_ROW_SHIFT).
 pub const DATA_ROW: usize = 1 << 12;
 
-/// Bytes one data texture holds: DATA_ROW texels a row, as many rows as the device's largest 2D
-/// texture (1 GiB on lavapipe, eight times its storage binding limit).
-pub fn data_texture_capacity(gpu: &Gpu) -> u64 {
-    DATA_ROW as u64 * gpu.limits.max_texture_dimension_2d as u64 * 16
+/// Words of a table the shaders can address (their word indices are u32): 16 GiB.
+const ADDRESSABLE_BYTES: u64 = 4 << 32;
+
+/// How the data textures are laid out on this device: DATA_ROW texels a row, `1 << layer_shift`
+/// rows a layer (the largest power of two the device's 2D textures allow), up to `max_layers`
+/// layers of a 2D array texture. A table that fits one layer is one layer of just its rows; a
+/// larger one is split across layers (`shaders/bindings_scene.wgsl` `data_texel`).
+#[derive(Clone, Copy, Debug)]
+pub struct DataLayout {
+    pub layer_shift: u32,
+    pub max_layers: u32,
+}
+
+impl DataLayout {
+    /// `layer_rows`: rows a layer, a power of two within the device's limit (`None`: that limit).
+    /// Smaller layers split small scenes' tables too, which is how the tests exercise the split.
+    pub fn new(gpu: &Gpu, layer_rows: Option<u32>) -> Result<DataLayout> {
+        let max_dim = gpu.limits.max_texture_dimension_2d;
+        if (DATA_ROW as u32) > max_dim {
+            bail!("this device's 2D textures are at most {max_dim} texels wide, under the {DATA_ROW} a data texture row needs");
+        }
+        let device_shift = 31 - max_dim.leading_zeros();
+        let layer_shift = match layer_rows {
+            None => device_shift,
+            Some(r) if r.is_power_of_two() && r <= 1 << device_shift => r.trailing_zeros(),
+            Some(r) => bail!("--data-layer-rows {r}: must be a power of two from 1 to {}", 1u32 << device_shift),
+        };
+        Ok(DataLayout { layer_shift, max_layers: gpu.limits.max_texture_array_layers.max(1) })
+    }
+
+    /// Bytes one table may hold: all layers, or what the shaders' u32 word indices reach (16 GiB),
+    /// whichever is less. On lavapipe (16384 rows, 2048 layers) the word indices bound it.
+    pub fn capacity(&self) -> u64 {
+        let device = DATA_ROW as u64 * (1u64 << self.layer_shift) * self.max_layers as u64 * 16;
+        device.min(ADDRESSABLE_BYTES)
+    }
 }
 
 /// A read-only table of the scene (BVH nodes, triangles, materials, lights, alias tables,
-/// normals, uvs, texels, ...) as a read-only Rgba32Uint storage texture, DATA_ROW texels a row,
-/// texel i at (i mod DATA_ROW, i / DATA_ROW). On lavapipe an image load is one vector gather where
-/// a storage-buffer load runs lane by lane, with a bounds check per component
-/// (docs/performance.md: 2.8 → 1.0 ns per vec4 load); on GPUs it goes through the texture path, as Aila & Laine (2009) fetched BVH nodes. A
-/// texture's size is bounded by its dimensions, not by the storage binding limit.
-fn data_texture<T: bytemuck::Pod>(gpu: &Gpu, label: &str, data: &[T], scene: &Scene) -> Result<wgpu::Texture> {
+/// normals, uvs, texels, ...) as a read-only Rgba32Uint 2D array storage texture, DATA_ROW texels
+/// a row, texel i at row r = i / DATA_ROW of layer r >> layer_shift. On lavapipe an image load is
+/// one vector gather where a storage-buffer load runs lane by lane, with a bounds check per
+/// component (docs/performance.md: 2.8 → 1.0 ns per vec4 load); on GPUs it goes through the
+/// texture path, as Aila & Laine (2009) fetched BVH nodes. A table's size is bounded by the
+/// device's texture dimensions and layers, not by its storage binding limit.
+fn data_texture<T: bytemuck::Pod>(gpu: &Gpu, dl: &DataLayout, label: &str, data: &[T], scene: &Scene) -> Result<wgpu::Texture> {
     // Any 4-byte-aligned records, packed four words a texel (the shaders' data_word, data_pair).
     let words: &[u32] = bytemuck::cast_slice(data);
-    let mut texels: Vec<[u32; 4]> = words.chunks(4).map(|c| std::array::from_fn(|k| c.get(k).copied().unwrap_or(0))).collect();
-    let rows = texels.len().div_ceil(DATA_ROW).max(1);
-    let max = gpu.limits.max_texture_dimension_2d as usize;
-    if rows > max || DATA_ROW > max {
-        bail!(
-            "{}: the {label} need {} texels of 16 bytes, over this device's {max}×{max} texture limit",
-            scene.path.display(),
-            texels.len()
-        );
+    if words.len() as u64 * 4 > dl.capacity() {
+        bail!("{}: the {label} need {} MiB, over this device's data texture capacity of {} MiB", scene.path.display(), (words.len() as u64 * 4) >> 20, dl.capacity() >> 20);
     }
-    texels.resize(rows * DATA_ROW, [0; 4]);
+    let texel = |i: usize| -> [u32; 4] { std::array::from_fn(|k| words.get(4 * i + k).copied().unwrap_or(0)) };
+    let rows = words.len().div_ceil(4 * DATA_ROW).max(1);
+    let layer_rows = 1usize << dl.layer_shift;
+    let (height, layers) = if rows <= layer_rows { (rows, 1) } else { (layer_rows, rows.div_ceil(layer_rows)) };
     let desc = wgpu::TextureDescriptor {
         label: Some(label),
-        size: wgpu::Extent3d { width: DATA_ROW as u32, height: rows as u32, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d { width: DATA_ROW as u32, height: height as u32, depth_or_array_layers: layers as u32 },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba32Uint,
-        usage: wgpu::TextureUsages::STORAGE_BINDING,
+        usage: wgpu::TextureUsages::STORAGE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     };
-    Ok(gpu.device.create_texture_with_data(&gpu.queue, &desc, wgpu::util::TextureDataOrder::LayerMajor, bytemuck::cast_slice(&texels)))
+    let texture = gpu.device.create_texture(&desc);
+    // One layer at a time: the staging copy stays one layer's size (at most 1 GiB on lavapipe).
+    let per_layer = height * DATA_ROW;
+    for layer in 0..layers {
+        let layer_texels: Vec<[u32; 4]> = (layer * per_layer..(layer + 1) * per_layer).map(texel).collect();
+        gpu.queue.write_texture(
+            wgpu::TexelCopyTextureInfo { texture: &texture, mip_level: 0, origin: wgpu::Origin3d { x: 0, y: 0, z: layer as u32 }, aspect: wgpu::TextureAspect::All },
+            bytemuck::cast_slice(&layer_texels),
+            wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(DATA_ROW as u32 * 16), rows_per_image: Some(height as u32) },
+            wgpu::Extent3d { width: DATA_ROW as u32, height: height as u32, depth_or_array_layers: 1 },
+        );
+    }
+    Ok(texture)
 }
 
 /// A storage buffer from `data`, never empty (wgpu refuses zero-sized bindings).
@@ -182,13 +227,15 @@ pub fn gpu_materials(scene: &Scene, textured: bool) -> (Vec<layout::Material>, V
 
 impl SceneGpu {
     pub fn new(gpu: &Gpu, scene: &Scene) -> Result<SceneGpu> {
-        Self::build(gpu, scene, false)
+        Self::build(gpu, scene, false, None)
     }
 
     /// `general`: pipelines built for every feature (all switches on, every module composed in),
     /// whatever the scene has: the baseline that scene specialisation is measured against.
-    pub fn build(gpu: &Gpu, scene: &Scene, general: bool) -> Result<SceneGpu> {
+    /// `layer_rows`: rows per layer of the data textures (`DataLayout::new`).
+    pub fn build(gpu: &Gpu, scene: &Scene, general: bool, layer_rows: Option<u32>) -> Result<SceneGpu> {
         let device = &gpu.device;
+        let data_layout = DataLayout::new(gpu, layer_rows)?;
         let mut features = scene.features();
         if general {
             features = Features {
@@ -222,7 +269,7 @@ impl SceneGpu {
             );
         }
         // Per-triangle tables (vertices, normals, tangents: 48 bytes a triangle) are data textures.
-        let capacity = data_texture_capacity(gpu);
+        let capacity = data_layout.capacity();
         let need = (bvh.triangles.len() * 48) as u64;
         if need > capacity {
             bail!(
@@ -347,11 +394,11 @@ impl SceneGpu {
         // (binding, data texture): 6 (normals), 7–9 (environment) and 10–14 (textures, normal
         // maps) exist only with the feature.
         let mut data_textures = vec![
-            (1, data_texture(gpu, "bvh nodes", &wide.nodes, scene)?),
-            (2, data_texture(gpu, "triangle vertices", &verts, scene)?),
-            (3, data_texture(gpu, "materials", &materials, scene)?),
-            (4, data_texture(gpu, "lights", &lights, scene)?),
-            (5, data_texture(gpu, "light alias table", &alias, scene)?),
+            (1, data_texture(gpu, &data_layout, "bvh nodes", &wide.nodes, scene)?),
+            (2, data_texture(gpu, &data_layout, "triangle vertices", &verts, scene)?),
+            (3, data_texture(gpu, &data_layout, "materials", &materials, scene)?),
+            (4, data_texture(gpu, &data_layout, "lights", &lights, scene)?),
+            (5, data_texture(gpu, &data_layout, "light alias table", &alias, scene)?),
         ];
         if features.shading_normals {
             let normals: Vec<[f32; 4]> = bvh
@@ -363,7 +410,7 @@ impl SceneGpu {
                     n.map(|v| [v.x, v.y, v.z, 0.0])
                 })
                 .collect();
-            data_textures.push((6, data_texture(gpu, "shading normals", &normals, scene)?));
+            data_textures.push((6, data_texture(gpu, &data_layout, "shading normals", &normals, scene)?));
         }
         let env_size = environment.as_ref().map(|e| (e.width, e.height)).unwrap_or((0, 0));
         if features.textures {
@@ -399,24 +446,25 @@ impl SceneGpu {
             if features.uv1 {
                 uvs.extend(set(1));
             }
-            data_textures.push((10, data_texture(gpu, "texture info", &info, scene)?));
-            data_textures.push((11, data_texture(gpu, "texels", &texels, scene)?));
-            data_textures.push((12, data_texture(gpu, "texture coordinates", &uvs, scene)?));
-            data_textures.push((13, data_texture(gpu, "texture references", &tex_refs, scene)?));
+            data_textures.push((10, data_texture(gpu, &data_layout, "texture info", &info, scene)?));
+            data_textures.push((11, data_texture(gpu, &data_layout, "texels", &texels, scene)?));
+            data_textures.push((12, data_texture(gpu, &data_layout, "texture coordinates", &uvs, scene)?));
+            data_textures.push((13, data_texture(gpu, &data_layout, "texture references", &tex_refs, scene)?));
             if features.normal_maps {
                 let tangents: Vec<[f32; 4]> = bvh
                     .order
                     .iter()
                     .flat_map(|&src| scene.triangles[src as usize].tangent.unwrap_or([glam::Vec4::new(1.0, 0.0, 0.0, 1.0); 3]).map(|t| t.to_array()))
                     .collect();
-                data_textures.push((14, data_texture(gpu, "tangents", &tangents, scene)?));
+                data_textures.push((14, data_texture(gpu, &data_layout, "tangents", &tangents, scene)?));
             }
         }
         if let Some((texels, ea, epmf)) = &env_data {
-            data_textures.push((7, data_texture(gpu, "environment texels", texels, scene)?));
-            data_textures.push((8, data_texture(gpu, "environment alias table", ea, scene)?));
-            data_textures.push((9, data_texture(gpu, "environment texel pmf", epmf, scene)?));
+            data_textures.push((7, data_texture(gpu, &data_layout, "environment texels", texels, scene)?));
+            data_textures.push((8, data_texture(gpu, &data_layout, "environment alias table", ea, scene)?));
+            data_textures.push((9, data_texture(gpu, &data_layout, "environment texel pmf", epmf, scene)?));
         }
+        let data_layers = data_textures.iter().map(|(_, t)| t.depth_or_array_layers()).max().unwrap_or(1);
         let mut entries = vec![wgpu::BindGroupLayoutEntry {
             binding: 0,
             visibility: wgpu::ShaderStages::COMPUTE,
@@ -426,12 +474,12 @@ impl SceneGpu {
         entries.extend(data_textures.iter().map(|(b, _)| wgpu::BindGroupLayoutEntry {
             binding: *b,
             visibility: wgpu::ShaderStages::COMPUTE,
-            ty: wgpu::BindingType::StorageTexture { access: wgpu::StorageTextureAccess::ReadOnly, format: wgpu::TextureFormat::Rgba32Uint, view_dimension: wgpu::TextureViewDimension::D2 },
+            ty: wgpu::BindingType::StorageTexture { access: wgpu::StorageTextureAccess::ReadOnly, format: wgpu::TextureFormat::Rgba32Uint, view_dimension: wgpu::TextureViewDimension::D2Array },
             count: None,
         }));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("scene"), entries: &entries });
         let mut group_entries = vec![wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }];
-        let views: Vec<_> = data_textures.iter().map(|(i, t)| (*i, t.create_view(&Default::default()))).collect();
+        let views: Vec<_> = data_textures.iter().map(|(i, t)| (*i, t.create_view(&wgpu::TextureViewDescriptor { dimension: Some(wgpu::TextureViewDimension::D2Array), ..Default::default() }))).collect();
         group_entries.extend(views.iter().map(|(i, v)| wgpu::BindGroupEntry { binding: *i, resource: wgpu::BindingResource::TextureView(v) }));
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
         drop(group_entries);
@@ -442,7 +490,7 @@ impl SceneGpu {
             wide_stack: wide.stack_need,
             radiance_scale,
             scene_radius: scene.bounding_sphere().1,
-            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals })
+            env_light, env_size, bvh, features, lights, alias, layout, bind_group, globals, data_layout, data_layers })
     }
 
     /// Modules that depend on the scene's features (composition; see gpu/shader.rs).
@@ -468,6 +516,7 @@ impl SceneGpu {
             ("HAS_DIELECTRIC", b(self.features.dielectric)),
             ("HAS_THIN", b(self.features.thin_dielectric)),
             ("HAS_ABSORPTION", b(self.features.absorption)),
+            ("DATA_LAYER_SHIFT", self.data_layout.layer_shift as f64),
         ]
     }
 }

@@ -47,7 +47,8 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
     mods.extend(["math", "bvh", "traversal_count_none", "tests/trace_rays"]);
     let src = shader::compose(&mods);
     let io_layout = probe_layout(device, "test rays", &[true, false]);
-    let pipeline = probe_pipeline(gpu, "trace_rays", &src, &[Some(&scene.layout), Some(&io_layout)], &[])?;
+    let constants = shader::declared_overrides(&src, &scene.overrides());
+    let pipeline = probe_pipeline(gpu, "trace_rays", &src, &[Some(&scene.layout), Some(&io_layout)], &constants)?;
     let ray_buf = storage_buffer(device, "test rays", rays, wgpu::BufferUsages::empty());
     let hit_buf = storage_buffer(device, "test hits", &vec![Hit::default(); rays.len()], wgpu::BufferUsages::empty());
     let group = bind_all(device, "test rays", &io_layout, &[&ray_buf, &hit_buf]);

@@ -106,7 +106,7 @@ fn rw_buffer(device: &wgpu::Device, label: &str, size: u64, extra: wgpu::BufferU
 impl Renderer {
     pub fn new(gpu: &Gpu, scene: &Scene, settings: RenderSettings) -> Result<Renderer> {
         let camera = scene.camera(settings.camera.as_deref())?;
-        let scene_gpu = SceneGpu::build(gpu, scene, settings.general_pipelines)?;
+        let scene_gpu = SceneGpu::build(gpu, scene, settings.general_pipelines, settings.data_layer_rows)?;
         Self::with_scene(gpu, scene_gpu, camera, settings)
     }
 
