@@ -469,7 +469,18 @@ fn info(path: &Path) -> Result<()> {
         tris.len() as f64 / (bvh.build_seconds + t.elapsed().as_secs_f64()) / 1e6
     );
     match Gpu::new() {
-        Ok(g) => println!("adapter     {}", g.describe()),
+        Ok(g) => {
+            println!("adapter     {}", g.describe());
+            if let Ok(dl) = crate::render::DataLayout::new(&g, None) {
+                println!(
+                    "data tables {} texels a row, {} rows a layer, up to {} layers: {} MiB a table",
+                    crate::render::DATA_ROW,
+                    1u32 << dl.layer_shift,
+                    dl.max_layers,
+                    dl.capacity() >> 20
+                );
+            }
+        }
         Err(e) => println!("adapter     none: {e:#}"),
     }
     Ok(())
