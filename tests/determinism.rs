@@ -43,13 +43,28 @@ fn light_traced_and_bidirectional_splats_are_deterministic() {
         assert!(bits(&a) == bits(&b), "{integrator}: two renders with the same seed differ");
         assert!(bits(&a) == bits(&c), "{integrator}: batch size changed the image");
     }
-    // Through the light vertex cache: the cache is the batch's (so its size is part of the
-    // settings), and its numbering depends on slots only, never on timing.
-    let s = RenderSettings { integrator: duality::render::Integrator::Bdpt, connections: duality::render::Connections::Cache, max_depth: 6, ..settings(8, Some(500)) };
-    let (a, sa) = common::render(&gpu, &scene, s.clone(), 4);
-    let (b, _) = common::render(&gpu, &scene, s, 4);
+    // Through the light vertex cache: each camera vertex connects to vertices of its cache
+    // group (blocks of CACHE_GROUP pixels of one pass), and batches are cut at group
+    // boundaries, so the batch size changes scheduling, not the samples, here too. 96 × 64
+    // pixels are two groups a pass: batches of whole passes, of one group, or asked for 5000
+    // paths (cut to one group) give the same image.
+    assert!(96 * 64 > duality::render::CACHE_GROUP, "the image must span two cache groups");
+    let s = |batch| RenderSettings {
+        integrator: duality::render::Integrator::Bdpt,
+        connections: duality::render::Connections::Cache,
+        max_depth: 6,
+        width: 96,
+        height: 64,
+        ..settings(8, batch)
+    };
+    let (a, sa) = common::render(&gpu, &scene, s(None), 2);
+    let (b, _) = common::render(&gpu, &scene, s(None), 2);
+    let (c, _) = common::render(&gpu, &scene, s(Some(duality::render::CACHE_GROUP)), 2);
+    let (d, _) = common::render(&gpu, &scene, s(Some(5000)), 2);
     common::assert_finite(&a, &sa);
     assert!(bits(&a) == bits(&b), "bdpt (cache): two renders with the same seed differ");
+    assert!(bits(&a) == bits(&c), "bdpt (cache): batches of one cache group changed the image");
+    assert!(bits(&a) == bits(&d), "bdpt (cache): a batch of 5000 paths changed the image");
 }
 
 #[test]

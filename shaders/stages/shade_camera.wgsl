@@ -99,19 +99,23 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
     // s ≥ 2: connections to stored light vertices (a delta vertex cannot be connected).
     if VERTEX_CONNECTION && !delta {
         if LIGHT_VERTEX_CACHE {
-            // Davidovič et al. 2014: N_c vertices drawn uniformly from all light vertices of the
-            // batch, N_c = |C| / N_L on average (rounded at random), so each light subpath is
-            // connected once in expectation, as with paired connections: the estimator and the
-            // MIS weights stay BDPT's own (the connection density N_c · N_L / |C| is 1).
-            let total = vertex_offsets[batch.batch_size];
+            // Davidovič et al. 2014: N_c vertices drawn uniformly from the light vertices of the
+            // slot's cache group, N_c = |C| / N_L on average (rounded at random), so each light
+            // subpath is connected once in expectation, as with paired connections: the
+            // estimator and the MIS weights stay BDPT's own (the connection density N_c · N_L /
+            // |C| is 1). Groups are fixed blocks of pixels of one pass (cache_group), so the
+            // image does not depend on how the host cuts the work into batches.
+            let g = cache_group(path.pixel);
+            let first = vertex_offsets[g.x];
+            let total = vertex_offsets[g.y] - first;
             if total > 0u {
-                let lambda = f32(total) / f32(batch.batch_size);
+                let lambda = f32(total) / f32(g.y - g.x);
                 let n_c = u32(lambda) + select(0u, 1u, rng_next(&rng) < fract(lambda));
                 for (var c = 0u; c < n_c; c++) {
-                    let k = mul_hi(rng_next_u32(&rng), total);
+                    let k = first + mul_hi(rng_next_u32(&rng), total);
                     // The slot whose vertices hold index k: offsets[lo] ≤ k < offsets[lo + 1].
-                    var lo = 0u;
-                    var hi = batch.batch_size;
+                    var lo = g.x;
+                    var hi = g.y;
                     while hi - lo > 1u {
                         let mid = (lo + hi) / 2u;
                         if vertex_offsets[mid] <= k {
@@ -179,4 +183,16 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
     let c = path.beta * lv.beta * f_c * f_l * (w / r2);
     let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
     push_connection(ConnectionRay(seg[0], 1.0 - 1e-4, seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w, 0u, 0u, 0u));
+}
+
+// The light vertex cache group of linear slot l (passes.wgsl), as batch slots [x, y): the block
+// of CACHE_GROUP pixels (src/render/wavefront.rs) of l's pass that holds l's pixel. The host
+// cuts batches at group boundaries, so every group lies in one batch.
+const CACHE_GROUP: u32 = 4096u;
+fn cache_group(l: u32) -> vec2u {
+    let n = pixel_count();
+    let pass_start = (l / n) * n;
+    let lo = pass_start + (linear_pixel(l) / CACHE_GROUP) * CACHE_GROUP;
+    let hi = min(lo + CACHE_GROUP, pass_start + n);
+    return vec2u(lo, hi) - batch.batch_start;
 }

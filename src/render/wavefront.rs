@@ -27,6 +27,10 @@ pub const DEFAULT_RADIUS_FACTOR: f32 = 0.003;
 /// Paths a batch should hold at least, if the device allows (small images: several passes).
 const PATHS_IN_FLIGHT: u64 = 1 << 16;
 const MAX_PASSES_PER_BATCH: u64 = 256;
+/// Pixels of one light vertex cache group (shade_camera.wgsl CACHE_GROUP): each camera vertex
+/// connects to vertices of its group's light subpaths, so batches are cut at group boundaries
+/// and the image does not depend on the batch size.
+pub const CACHE_GROUP: u32 = 4096;
 /// Bounces encoded before the host checks whether any path is still alive: paths rarely live
 /// long under Russian roulette, and every encoded bounce costs four dispatches even when empty.
 const BOUNCES_PER_CHECK: usize = 8;
@@ -161,7 +165,17 @@ impl Renderer {
         // busy); large ones split a pass into batches.
         let wanted = settings.batch_size.map(|b| b as u64).unwrap_or(pixels.max(PATHS_IN_FLIGHT)).max(1).min(device_cap);
         let max_passes = if wanted >= 2 * pixels { (wanted / pixels).min(MAX_PASSES_PER_BATCH) } else { 1 };
-        let batch_size = if max_passes > 1 { max_passes * pixels } else { wanted.min(pixels) } as u32;
+        let mut batch_size = if max_passes > 1 { max_passes * pixels } else { wanted.min(pixels) };
+        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
+        if cache && batch_size < pixels {
+            // Whole cache groups: rounded down, or up to one group (within the device's cap).
+            let g = CACHE_GROUP as u64;
+            if device_cap < g {
+                bail!("the light vertex cache needs batches of {g} paths; this device holds {device_cap} (use --connections paired)");
+            }
+            batch_size = if batch_size >= g { batch_size / g * g } else { g.min(pixels) };
+        }
+        let batch_size = batch_size as u32;
         let b = batch_size as u64;
         let none = wgpu::BufferUsages::empty();
         let paths = rw_buffer(&device, "paths", b * per_path, none);
@@ -263,7 +277,6 @@ impl Renderer {
         overrides.push(("BDPT", if integrator.bidirectional_camera() { 1.0 } else { 0.0 }));
         overrides.push(("VERTEX_MERGING", if integrator.merges() { 1.0 } else { 0.0 }));
         overrides.push(("VERTEX_CONNECTION", if integrator == Integrator::Ppm { 0.0 } else { 1.0 }));
-        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
@@ -545,14 +558,17 @@ impl Renderer {
         let mut pending: Vec<(u32, BatchParams)> = Vec::new();
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("paths") });
         let mut slot = 0;
+        // Through the light vertex cache, batches end at cache group boundaries (or the image's end).
+        let groups = self.pipelines.contains_key("cache_light_vertices");
         while left > 0 && slot < PARAM_SLOTS {
-            let size = self.batch_size.min(pixels - self.cursor).min(left);
+            let want = if groups { left.div_ceil(CACHE_GROUP) * CACHE_GROUP } else { left };
+            let size = self.batch_size.min(pixels - self.cursor).min(want);
             pending.push((slot, self.batch_params(self.cursor, size, 1)));
             let offset = slot * self.params_stride as u32;
             self.encode_batch(&mut enc, &mut pending, offset, size);
             slot += 1;
             self.cursor += size;
-            left -= size;
+            left = left.saturating_sub(size);
             if self.cursor == pixels {
                 if self.settings.integrator != Integrator::Pt {
                     self.stage(&mut enc, "splat", 0, offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
