@@ -67,7 +67,8 @@ pub struct SettingsArgs {
     /// Camera by name (default: the first camera node of the scene).
     #[arg(long)]
     pub camera: Option<String>,
-    /// Paths in flight per batch (default: the whole image, as far as the device allows).
+    /// Paths in flight per batch (default: the whole image, as far as the device allows); with
+    /// `--connections cache`, whole cache groups of 4096 pixels.
     #[arg(long)]
     pub batch: Option<u32>,
     /// MIS heuristic of BDPT: balance, or power (β = 2).
