@@ -269,6 +269,8 @@ const Q_RAYS_NEXT: u32 = 1u;   // continuation rays pushed by shade
 const Q_SHADOW_NEXT: u32 = 2u; // shadow rays pushed by shade
 const Q_SHADOW: u32 = 3u;      // shadow rays to trace this bounce
 const Q_COUNT: u32 = 4u;
+// Pixels of one light vertex cache group (src/render/wavefront.rs CACHE_GROUP; shade_camera).
+const CACHE_GROUP: u32 = 4096u;
 
 // Stats (u32 pairs, lo/hi): rays traced, shadow rays traced, non-finite samples dropped.
 const S_RAYS: u32 = 0u;

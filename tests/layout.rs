@@ -93,6 +93,8 @@ fn shared_constants_match() {
     assert_eq!(value("STACK_SIZE"), duality::bvh::wide::STACK_SIZE as u64);
     assert_eq!(value("EMPTY_SLOT"), duality::bvh::wide::EMPTY_SLOT as u64);
     assert_eq!(value("WORKGROUP"), layout::WORKGROUP as u64);
+    assert_eq!(value("CACHE_GROUP"), duality::render::CACHE_GROUP as u64);
+    assert_eq!(1u64 << value("DATA_ROW_SHIFT"), duality::render::DATA_ROW as u64);
     for (name, v) in [("S_TRAVERSALS", layout::S_TRAVERSALS), ("S_NODE_VISITS", layout::S_NODE_VISITS), ("S_TRI_TESTS", layout::S_TRI_TESTS), ("S_MAX_SAMPLE", layout::S_MAX_SAMPLE), ("S_COUNT", layout::S_COUNT)] {
         assert_eq!(value(name), v as u64, "{name}");
     }

@@ -188,7 +188,6 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
 // The light vertex cache group of linear slot l (passes.wgsl), as batch slots [x, y): the block
 // of CACHE_GROUP pixels (src/render/wavefront.rs) of l's pass that holds l's pixel. The host
 // cuts batches at group boundaries, so every group lies in one batch.
-const CACHE_GROUP: u32 = 4096u;
 fn cache_group(l: u32) -> vec2u {
     let n = pixel_count();
     let pass_start = (l / n) * n;
