@@ -1,13 +1,16 @@
 //! Binned SAH build (Wald 2007): 16 bins per axis (4 for nodes of ≤ 12), all three axes binned in
 //! one pass; large nodes binned in parallel chunks and subtrees built in parallel with rayon.
 //! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
-//! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp,
-//! a two-sided (Hoare) partition that also gathers both sides' bounds, and subtrees below the
-//! parallel threshold written straight into flat node arrays.
+//! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp
+//! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
+//! centroid bounds), pairs split without bins, subtrees below the parallel threshold written
+//! straight into flat node arrays, and the large buffers on huge pages (`memory`).
 
+use super::memory::vec_huge;
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 use std::time::Instant;
 
 const BINS: usize = 16;
@@ -81,7 +84,7 @@ impl Prim {
 struct Binner {
     lo2: Vec4,
     scale: Vec4,
-    last: f32,
+    last: Vec4,
 }
 
 impl Binner {
@@ -96,18 +99,41 @@ impl Binner {
         Binner {
             lo2: (2.0 * cbounds.lo).truncate().extend(0.0),
             scale: scale.truncate().extend(0.0),
-            last: (bins - 1) as f32,
+            last: Vec4::splat((bins - 1) as f32),
         }
+    }
+    /// The bin's position, unclamped, on every axis.
+    #[inline(always)]
+    fn position(&self, p: &Prim) -> Vec4 {
+        (p.centroid2() - self.lo2) * self.scale
     }
     #[inline(always)]
     fn bins(&self, p: &Prim) -> [usize; 3] {
-        let b = (p.centroid2() - self.lo2) * self.scale;
-        let k = |x: f32| {
-            let x = if x > 0.0 { x.min(self.last) } else { 0.0 };
-            // SAFETY: x is in [0, last], finite and not NaN.
-            unsafe { x.to_int_unchecked::<u32>() as usize }
-        };
-        [k(b.x), k(b.y), k(b.z)]
+        // max first: SSE's max returns its second operand for NaN (and f32::max the number), so
+        // NaN lands in bin 0; then all three lanes truncate in one instruction.
+        let k = truncate(self.position(p).max(Vec4::ZERO).min(self.last));
+        [k[0] as usize, k[1] as usize, k[2] as usize]
+    }
+    /// Whether `p` falls in a bin at or below `bin` on `axis` (`bin` < the last): the same as
+    /// `bins(p)[axis] <= bin`, on one lane, without the clamp (NaN compares false and goes left).
+    #[inline(always)]
+    fn left_of(&self, p: &Prim, axis: usize, bin: usize) -> bool {
+        let x = (p.centroid2()[axis] - self.lo2[axis]) * self.scale[axis];
+        !(x >= (bin + 1) as f32)
+    }
+}
+
+/// Truncation toward zero of values in [0, 2^31).
+#[inline(always)]
+fn truncate(v: Vec4) -> [i32; 4] {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE2 is part of x86_64; __m128i and [i32; 4] have the same size and no invalid bits.
+    unsafe {
+        std::mem::transmute::<_, [i32; 4]>(std::arch::x86_64::_mm_cvttps_epi32(v.into()))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        v.to_array().map(|x| x as i32)
     }
 }
 
@@ -118,8 +144,19 @@ enum Part {
     Flat(Vec<BvhNode>),
     Split {
         node: BvhNode,
+        /// Nodes in this part, itself included.
+        size: usize,
         children: Box<(Part, Part)>,
     },
+}
+
+impl Part {
+    fn size(&self) -> usize {
+        match self {
+            Part::Flat(nodes) => nodes.len(),
+            Part::Split { size, .. } => *size,
+        }
+    }
 }
 
 /// Builds the BVH over `triangles` (scene order).
@@ -130,7 +167,8 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         "BVH over {} triangles: at most 1.6 G",
         triangles.len()
     );
-    let mut prims: Vec<Prim> = triangles
+    let mut prims: Vec<Prim> = vec_huge(triangles.len());
+    triangles
         .par_iter()
         .enumerate()
         .map(|(i, t)| {
@@ -144,16 +182,21 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
                 },
             }
         })
-        .collect();
-    let mut nodes = Vec::new();
+        .collect_into_vec(&mut prims);
+    let mut nodes: Vec<BvhNode> = Vec::new();
     if !prims.is_empty() {
         let (bounds, cbounds) = extent(&prims);
         let root = build_range(&mut prims, 0, 0, bounds, cbounds);
-        nodes.reserve(2 * triangles.len());
-        flatten(root, &mut nodes);
+        let size = root.size();
+        nodes = vec_huge(size);
+        flatten(root, &mut nodes.spare_capacity_mut()[..size], 0);
+        // SAFETY: flatten wrote every one of the `size` slots (each part fills exactly its size).
+        unsafe { nodes.set_len(size) };
     }
-    let order: Vec<u32> = prims.par_iter().map(|p| p.index()).collect();
-    let tris = order.par_iter().map(|&i| triangles[i as usize]).collect();
+    let mut order = vec_huge(prims.len());
+    prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
+    let mut tris = vec_huge(prims.len());
+    order.par_iter().map(|&i| triangles[i as usize]).collect_into_vec(&mut tris);
     Bvh {
         nodes,
         triangles: tris,
@@ -215,6 +258,9 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
     if n <= 1 || depth + 2 >= MAX_DEPTH {
         return None;
     }
+    if n == 2 {
+        return split_pair(prims, bounds, cbounds);
+    }
     let nbins = if n <= SMALL_NODE { SMALL_BINS } else { BINS };
     let binner = Binner::new(cbounds, nbins);
     let best = if nbins == BINS {
@@ -223,12 +269,12 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
         best_split::<SMALL_BINS>(prims, &binner, cbounds, bounds.area())
     };
     let parted = match best {
-        Some((axis, bin, cost)) => {
-            if n <= MAX_LEAF && cost >= INTERSECTION_COST * n as f32 {
+        Some(b) => {
+            if n <= MAX_LEAF && b.cost >= INTERSECTION_COST * n as f32 {
                 return None;
             }
-            let (mid, l, r) = partition(prims, &binner, axis, bin);
-            (mid != 0 && mid != n).then_some((mid, l, r))
+            let (mid, lcb, rcb) = partition(prims, &binner, b.axis, b.bin);
+            (mid != 0 && mid != n).then_some((mid, (b.left, lcb), (b.right, rcb)))
         }
         None if n <= MAX_LEAF => return None,
         None => None,
@@ -238,6 +284,29 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
         let (l, r) = prims.split_at(n / 2);
         (n / 2, extent(l), extent(r))
     }))
+}
+
+/// A pair splits only one way: the split binning would find (on the first axis where the
+/// centroids differ, the lower one left), or a leaf where that costs more or they coincide,
+/// without clearing and sweeping bins. Most calls are pairs (a tree over n triangles has about
+/// n/2 of them).
+fn split_pair(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
+    let extent = cbounds.hi - cbounds.lo;
+    let axis = (0..3).find(|&a| extent[a] > 0.0)?;
+    let cost = TRAVERSAL_COST
+        + INTERSECTION_COST * (prims[0].bounds.area() + prims[1].bounds.area())
+            / bounds.area().max(f32::MIN_POSITIVE);
+    if cost >= INTERSECTION_COST * 2.0 {
+        return None;
+    }
+    if prims[0].centroid2()[axis] > prims[1].centroid2()[axis] {
+        prims.swap(0, 1);
+    }
+    let side = |p: &Prim| {
+        let c = 0.5 * p.centroid2();
+        (p.bounds, Aabb { lo: c, hi: c })
+    };
+    Some((1, side(&prims[0]), side(&prims[1])))
 }
 
 fn build_range(
@@ -262,6 +331,7 @@ fn build_range(
             );
             Part::Split {
                 node: interior(&bounds),
+                size: 1 + children.0.size() + children.1.size(),
                 children: Box::new(children),
             }
         }
@@ -326,15 +396,24 @@ impl<const B: usize> Bins<B> {
     }
 }
 
-/// Best (axis, last bin of the left side, SAH cost) over B bins on each axis, all three binned
-/// in one pass. Large nodes are binned in parallel chunks (bins merge exactly: the result does
-/// not depend on the chunking).
+/// The cheapest split over the bins: its axis, the last bin of its left side, its SAH cost and
+/// both sides' bounds (the unions of their bins: exactly the unions of their primitives).
+struct BestSplit {
+    axis: usize,
+    bin: usize,
+    cost: f32,
+    left: Aabb,
+    right: Aabb,
+}
+
+/// The best split over B bins on each axis, all three binned in one pass. Large nodes are binned
+/// in parallel chunks (bins merge exactly: the result does not depend on the chunking).
 fn best_split<const B: usize>(
     prims: &[Prim],
     binner: &Binner,
     cbounds: &Aabb,
     parent_area: f32,
-) -> Option<(usize, usize, f32)> {
+) -> Option<BestSplit> {
     let all = if prims.len() >= PARALLEL_BINNING {
         prims
             .par_chunks(PARALLEL_BINNING / 4)
@@ -376,28 +455,27 @@ fn best_split<const B: usize>(
             }
         }
     }
-    best
+    let (axis, bin, cost) = best?;
+    let union = |bins: &[Aabb]| bins.iter().fold(Aabb::EMPTY, |mut a, b| {
+        a.grow(b);
+        a
+    });
+    let bins = &all.bounds[axis];
+    Some(BestSplit { axis, bin, cost, left: union(&bins[..=bin]), right: union(&bins[bin + 1..]) })
 }
 
 /// Two-sided in-place partition (Hoare): primitives binned at or below `bin` on `axis` go left.
-/// Returns the left count and both sides' bounds and centroid bounds.
-fn partition(
-    prims: &mut [Prim],
-    binner: &Binner,
-    axis: usize,
-    bin: usize,
-) -> (usize, (Aabb, Aabb), (Aabb, Aabb)) {
-    let left = |p: &Prim| binner.bins(p)[axis] <= bin;
-    let (mut lb, mut lcb, mut rb, mut rcb) = (Aabb::EMPTY, Aabb::EMPTY, Aabb::EMPTY, Aabb::EMPTY);
+/// Returns the left count and both sides' centroid bounds.
+fn partition(prims: &mut [Prim], binner: &Binner, axis: usize, bin: usize) -> (usize, Aabb, Aabb) {
+    let left = |p: &Prim| binner.left_of(p, axis, bin);
+    let (mut lcb, mut rcb) = (Aabb::EMPTY, Aabb::EMPTY);
     let (mut i, mut j) = (0, prims.len());
     loop {
         while i < j && left(&prims[i]) {
-            lb.grow(&prims[i].bounds);
             lcb.grow_point(prims[i].centroid2());
             i += 1;
         }
         while i < j && !left(&prims[j - 1]) {
-            rb.grow(&prims[j - 1].bounds);
             rcb.grow_point(prims[j - 1].centroid2());
             j -= 1;
         }
@@ -405,9 +483,7 @@ fn partition(
             break;
         }
         prims.swap(i, j - 1);
-        lb.grow(&prims[i].bounds);
         lcb.grow_point(prims[i].centroid2());
-        rb.grow(&prims[j - 1].bounds);
         rcb.grow_point(prims[j - 1].centroid2());
         i += 1;
         j -= 1;
@@ -416,28 +492,29 @@ fn partition(
         lo: 0.5 * b.lo,
         hi: 0.5 * b.hi,
     };
-    (i, (lb, half(lcb)), (rb, half(rcb)))
+    (i, half(lcb), half(rcb))
 }
 
-/// Copies the parts out depth-first, rebasing each flat array's interior links.
-fn flatten(part: Part, out: &mut Vec<BvhNode>) {
+/// Copies the parts out depth-first into `out` (exactly `part.size()` slots; `base` is the index
+/// of `out[0]`), rebasing each flat array's interior links: parts in parallel, as they were built.
+fn flatten(part: Part, out: &mut [MaybeUninit<BvhNode>], base: u32) {
     match part {
         Part::Flat(nodes) => {
-            let base = out.len() as u32;
-            out.extend(nodes.into_iter().map(|mut n| {
+            for (o, mut n) in out.iter_mut().zip(nodes) {
                 if !n.is_leaf() {
                     n.left_or_first += base;
                 }
-                n
-            }));
+                o.write(n);
+            }
         }
-        Part::Split { node, children } => {
-            let idx = out.len();
-            out.push(node);
+        Part::Split { mut node, children, .. } => {
             let (l, r) = *children;
-            flatten(l, out);
-            out[idx].left_or_first = out.len() as u32;
-            flatten(r, out);
+            let (first, rest) = out.split_first_mut().expect("a split part has a node");
+            let (lo, hi) = rest.split_at_mut(l.size());
+            node.left_or_first = base + 1 + lo.len() as u32;
+            first.write(node);
+            let right_base = node.left_or_first;
+            rayon::join(|| flatten(l, lo, base + 1), || flatten(r, hi, right_base));
         }
     }
 }

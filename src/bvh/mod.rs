@@ -2,6 +2,7 @@
 //! traversal that tests use as the reference.
 
 mod build;
+mod memory;
 mod traverse;
 pub mod triangle;
 pub mod wide;

@@ -6,8 +6,12 @@
 //! CPU adapter (lavapipe runs each invocation as one SIMD lane: a loop lasts as long as its
 //! slowest lane).
 
+use super::memory::vec_huge;
 use super::{Bvh, BvhNode};
 use bytemuck::{Pod, Zeroable};
+use rayon::prelude::*;
+use std::mem::MaybeUninit;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 /// `count` of a child slot that holds nothing (its box is never tested as hit).
 pub const EMPTY_SLOT: u32 = u32::MAX;
@@ -45,23 +49,32 @@ fn area(n: &BvhNode) -> f32 {
 impl Bvh {
     /// Collapses the binary tree: each wide node takes its binary node's two children and, while
     /// it has fewer than four, replaces the interior child of largest surface area by that child's
-    /// two children (the SAH's choice: the child most likely to be entered is opened).
+    /// two children (the SAH's choice: the child most likely to be entered is opened). Two passes,
+    /// each in parallel over subtrees: one counts each wide subtree's nodes, the other writes
+    /// every subtree into its own slice of the depth-first output.
     pub fn wide(&self) -> WideBvh {
-        let mut out = WideBvh { nodes: Vec::with_capacity(self.nodes.len() / 2 + 1), stack_need: 0, depth: 0 };
+        let mut out = WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 };
         if self.nodes.is_empty() {
             return out;
         }
-        let (need, depth) = emit(&self.nodes, 0, &mut out.nodes);
+        let counts: Vec<AtomicU32> = (0..self.nodes.len()).map(|_| AtomicU32::new(0)).collect();
+        let total = count(&self.nodes, 0, &counts, 0) as usize;
+        out.nodes = vec_huge(total);
+        let (need, depth) = emit(&self.nodes, 0, &counts, &mut out.nodes.spare_capacity_mut()[..total], 0, 0);
+        // SAFETY: emit wrote all `total` slots (each subtree fills exactly its counted slice).
+        unsafe { out.nodes.set_len(total) };
         out.stack_need = need;
         out.depth = depth;
         out
     }
 }
 
-/// Appends the wide node for binary node `b` (and its subtree); returns (stack need, depth).
-/// A node popped from an empty stack pushes its m interior children, then each child is popped
-/// with at most m − 1 siblings still below it: need = max(m, m − 1 + max need of a child).
-fn emit(nodes: &[BvhNode], b: usize, out: &mut Vec<Bvh4Node>) -> (u32, u32) {
+/// Wide levels below this many are collapsed in one task each (4^6 subtrees are plenty of work
+/// to share among cores).
+const PARALLEL_LEVELS: u32 = 6;
+
+/// The binary nodes that wide node `b` holds as its children (see `Bvh::wide`), in slot order.
+fn kids(nodes: &[BvhNode], b: usize) -> ([usize; 4], usize) {
     let (mut kids, mut m) = ([b, 0, 0, 0], 1);
     if !nodes[b].is_leaf() {
         (kids[0], kids[1], m) = (b + 1, nodes[b].left_or_first as usize, 2);
@@ -82,11 +95,34 @@ fn emit(nodes: &[BvhNode], b: usize, out: &mut Vec<Bvh4Node>) -> (u32, u32) {
         kids[m] = nodes[k].left_or_first as usize;
         m += 1;
     }
+    (kids, m)
+}
+
+/// Counts the wide nodes of the subtree rooted at binary node `b`, recording each interior kid's.
+fn count(nodes: &[BvhNode], b: usize, counts: &[AtomicU32], level: u32) -> u32 {
+    let (kids, m) = kids(nodes, b);
+    let interior = kids[..m].iter().copied().filter(|&k| !nodes[k].is_leaf());
+    let below: u32 = if level < PARALLEL_LEVELS {
+        interior.collect::<Vec<_>>().into_par_iter().map(|k| count(nodes, k, counts, level + 1)).sum()
+    } else {
+        interior.map(|k| count(nodes, k, counts, level + 1)).sum()
+    };
+    counts[b].store(1 + below, Ordering::Relaxed);
+    1 + below
+}
+
+/// Writes the wide subtree for binary node `b` into `out` (its counted size; `base` is the index
+/// of `out[0]`); returns (stack need, depth). A node popped from an empty stack pushes its m
+/// interior children, then each child is popped with at most m − 1 siblings still below it:
+/// need = max(m, m − 1 + max need of a child).
+fn emit(nodes: &[BvhNode], b: usize, counts: &[AtomicU32], out: &mut [MaybeUninit<Bvh4Node>], base: u32, level: u32) -> (u32, u32) {
+    let (kids, m) = kids(nodes, b);
     let kids = &kids[..m];
-    let idx = out.len();
-    out.push(Bvh4Node { count: [EMPTY_SLOT; 4], ..Default::default() });
-    let mut node = out[idx];
-    let (mut interior, mut child_need, mut child_depth) = (0u32, 0u32, 0u32);
+    let mut node = Bvh4Node { count: [EMPTY_SLOT; 4], ..Default::default() };
+    let (first, mut rest) = out.split_first_mut().expect("a wide subtree has a node");
+    // Each interior kid's subtree takes the next slice of the output, in slot order.
+    let mut jobs: [Option<(usize, &mut [MaybeUninit<Bvh4Node>], u32)>; 4] = [None, None, None, None];
+    let mut next = base + 1;
     for (slot, &k) in kids.iter().enumerate() {
         let n = &nodes[k];
         node.lo_x[slot] = n.lo[0];
@@ -99,15 +135,29 @@ fn emit(nodes: &[BvhNode], b: usize, out: &mut Vec<Bvh4Node>) -> (u32, u32) {
             node.child[slot] = n.left_or_first;
             node.count[slot] = n.count;
         } else {
-            node.child[slot] = out.len() as u32; // emit pushes the child's node first
-            let (need, depth) = emit(nodes, k, out);
+            let size = counts[k].load(Ordering::Relaxed);
+            let (mine, others) = std::mem::take(&mut rest).split_at_mut(size as usize);
+            rest = others;
+            node.child[slot] = next;
             node.count[slot] = 0;
-            interior += 1;
-            child_need = child_need.max(need);
-            child_depth = child_depth.max(depth);
+            jobs[slot] = Some((k, mine, next));
+            next += size;
         }
     }
-    out[idx] = node;
+    first.write(node);
+    let interior = jobs.iter().flatten().count() as u32;
+    let run = |(k, mine, at): (usize, &mut [MaybeUninit<Bvh4Node>], u32)| emit(nodes, k, counts, mine, at, level + 1);
+    let (mut child_need, mut child_depth) = (0, 0);
+    let mut take = |(need, depth): (u32, u32)| {
+        child_need = child_need.max(need);
+        child_depth = child_depth.max(depth);
+    };
+    if level < PARALLEL_LEVELS {
+        let below: Vec<(u32, u32)> = jobs.into_iter().flatten().collect::<Vec<_>>().into_par_iter().map(run).collect();
+        below.into_iter().for_each(&mut take);
+    } else {
+        jobs.into_iter().flatten().map(run).for_each(&mut take);
+    }
     let need = if interior == 0 { 0 } else { interior.max(interior - 1 + child_need) };
     (need, 1 + child_depth)
 }
