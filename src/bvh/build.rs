@@ -1,5 +1,6 @@
-//! Binned SAH build (Wald 2007): 16 bins per axis (4 for nodes of ≤ 12), all three axes binned in
-//! one pass; large nodes binned in parallel chunks and subtrees built in parallel with rayon.
+//! Binned SAH build (Wald 2007): 16 bins per axis, all three axes binned in one pass, and a full
+//! sweep along one axis for nodes of ≤ 32; large nodes binned in parallel chunks and subtrees
+//! built in parallel with rayon.
 //! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
 //! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp
 //! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
@@ -14,10 +15,9 @@ use std::mem::MaybeUninit;
 use std::time::Instant;
 
 const BINS: usize = 16;
-/// Small nodes use fewer bins: most nodes of a deep tree are small, and the per-node cost of
-/// clearing and sweeping 3 × 16 bins, not the primitives, dominated their build.
-const SMALL_BINS: usize = 4;
-const SMALL_NODE: usize = 12;
+/// Nodes up to this size are swept rather than binned (`split_sweep`): most nodes of a deep tree
+/// are small, and clearing and sweeping 3 × 16 bins, not the primitives, dominated their build.
+const SWEEP_MAX: usize = 32;
 const MAX_LEAF: usize = 8;
 /// Subtrees at least this large are built as two rayon tasks; smaller ones in one flat array.
 const PARALLEL_THRESHOLD: usize = 4096;
@@ -193,10 +193,8 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         // SAFETY: flatten wrote every one of the `size` slots (each part fills exactly its size).
         unsafe { nodes.set_len(size) };
     }
-    let mut order = vec_huge(prims.len());
-    prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
-    let mut tris = vec_huge(prims.len());
-    order.par_iter().map(|&i| triangles[i as usize]).collect_into_vec(&mut tris);
+    let (mut order, mut tris) = (vec_huge(prims.len()), vec_huge(prims.len()));
+    prims.par_iter().map(|p| (p.index(), triangles[p.index() as usize])).unzip_into_vecs(&mut order, &mut tris);
     Bvh {
         nodes,
         triangles: tris,
@@ -261,13 +259,11 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
     if n == 2 {
         return split_pair(prims, bounds, cbounds);
     }
-    let nbins = if n <= SMALL_NODE { SMALL_BINS } else { BINS };
-    let binner = Binner::new(cbounds, nbins);
-    let best = if nbins == BINS {
-        best_split::<BINS>(prims, &binner, cbounds, bounds.area())
-    } else {
-        best_split::<SMALL_BINS>(prims, &binner, cbounds, bounds.area())
-    };
+    if n <= SWEEP_MAX {
+        return split_sweep(prims, bounds, cbounds);
+    }
+    let binner = Binner::new(cbounds, BINS);
+    let best = best_split::<BINS>(prims, &binner, cbounds, bounds.area());
     let parted = match best {
         Some(b) => {
             if n <= MAX_LEAF && b.cost >= INTERSECTION_COST * n as f32 {
@@ -284,6 +280,55 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
         let (l, r) = prims.split_at(n / 2);
         (n / 2, extent(l), extent(r))
     }))
+}
+
+/// Small nodes: the full sweep SAH (MacDonald & Booth 1990) along the centroids' longest axis, as
+/// pbrt bins only that axis. An insertion sort by centroid (neighbours arrive nearly sorted),
+/// then every split position is evaluated exactly; the sorted order is the partition. Against
+/// binning all three axes: SAH cost +1 % on the 2 M-triangle test mesh, and a quarter less time.
+fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
+    let n = prims.len();
+    let e = cbounds.hi - cbounds.lo;
+    let axis = if e.x >= e.y && e.x >= e.z {
+        0
+    } else if e.y >= e.z {
+        1
+    } else {
+        2
+    };
+    // NaN keys compare false and stay where they are.
+    for i in 1..n {
+        let p = prims[i];
+        let key = p.centroid2()[axis];
+        let mut j = i;
+        while j > 0 && prims[j - 1].centroid2()[axis] > key {
+            prims[j] = prims[j - 1];
+            j -= 1;
+        }
+        prims[j] = p;
+    }
+    let mut right_area = [0f32; SWEEP_MAX];
+    let mut acc = Aabb::EMPTY;
+    for i in (1..n).rev() {
+        acc.grow(&prims[i].bounds);
+        right_area[i] = acc.area();
+    }
+    let inv_area = 1.0 / bounds.area().max(f32::MIN_POSITIVE);
+    let (mut acc, mut best) = (Aabb::EMPTY, (f32::INFINITY, n / 2));
+    for i in 1..n {
+        acc.grow(&prims[i - 1].bounds);
+        let cost = TRAVERSAL_COST
+            + INTERSECTION_COST * (i as f32 * acc.area() + (n - i) as f32 * right_area[i]) * inv_area;
+        if cost < best.0 {
+            best = (cost, i);
+        }
+    }
+    // A NaN cost never wins; then halves by count (or a leaf, if small enough).
+    if n <= MAX_LEAF && !(best.0 < INTERSECTION_COST * n as f32) {
+        return None;
+    }
+    let (l, r) = prims.split_at(best.1);
+    Some((best.1, extent(l), extent(r)))
 }
 
 /// A pair splits only one way: the split binning would find (on the first axis where the
