@@ -11,7 +11,9 @@ use super::memory::vec_huge;
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
+use std::cell::RefCell;
 use std::mem::MaybeUninit;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 const BINS: usize = 16;
@@ -137,26 +139,67 @@ fn truncate(v: Vec4) -> [i32; 4] {
     }
 }
 
-/// Flattened subtrees: a sequential subtree is built straight into its own node array (child
-/// links relative to the array's start); parallel levels link arrays in a small tree that
-/// `flatten` copies out once.
-enum Part {
-    Flat(Vec<BvhNode>),
+/// Flattened subtrees: a sequential subtree is built into its own run of the arena (child links
+/// relative to the run's start); parallel levels link those in a small tree that `flatten`
+/// copies out once.
+enum Part<'a> {
+    Flat(&'a [BvhNode]),
     Split {
         node: BvhNode,
         /// Nodes in this part, itself included.
         size: usize,
-        children: Box<(Part, Part)>,
+        children: Box<(Part<'a>, Part<'a>)>,
     },
 }
 
-impl Part {
+impl Part<'_> {
     fn size(&self) -> usize {
         match self {
             Part::Flat(nodes) => nodes.len(),
             Part::Split { size, .. } => *size,
         }
     }
+}
+
+/// Where sequential subtrees keep their nodes until `flatten`. Each is built in a per-thread
+/// scratch vector (warm in cache, reused) and then claims an exact run of one buffer, in
+/// completion order (`flatten` restores depth-first order, so the tree does not depend on it).
+/// The build so touches about as much fresh memory as the tree holds and frees it in one piece
+/// that the reordered triangles reuse: on this project's virtual machines a first write to a
+/// fresh page costs about 1 ms per MB, as much as the build's arithmetic.
+struct Arena {
+    buf: Vec<BvhNode>,
+    base: *mut BvhNode,
+    used: AtomicUsize,
+}
+
+// SAFETY: threads write only the disjoint runs that `claim` hands out, through `base`; `buf` is
+// not touched until the arena is dropped.
+unsafe impl Sync for Arena {}
+
+impl Arena {
+    /// Room for every node of a tree over `n` primitives (at most 2n − 1).
+    fn new(n: usize) -> Arena {
+        let mut buf = vec_huge(2 * n);
+        let base = buf.as_mut_ptr();
+        Arena { buf, base, used: AtomicUsize::new(0) }
+    }
+
+    fn claim(&self, nodes: &[BvhNode]) -> &[BvhNode] {
+        let start = self.used.fetch_add(nodes.len(), Ordering::Relaxed);
+        assert!(start + nodes.len() <= self.buf.capacity(), "BVH arena overflow");
+        // SAFETY: [start, start + len) lies in the buffer's capacity and no other claim overlaps
+        // it; the run is fully written before the shared slice is made.
+        unsafe {
+            let run = self.base.add(start);
+            std::ptr::copy_nonoverlapping(nodes.as_ptr(), run, nodes.len());
+            std::slice::from_raw_parts(run, nodes.len())
+        }
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Vec<BvhNode>> = const { RefCell::new(Vec::new()) };
 }
 
 /// Builds the BVH over `triangles` (scene order).
@@ -186,15 +229,20 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
     let mut nodes: Vec<BvhNode> = Vec::new();
     if !prims.is_empty() {
         let (bounds, cbounds) = extent(&prims);
-        let root = build_range(&mut prims, 0, 0, bounds, cbounds);
+        let arena = Arena::new(prims.len());
+        let root = build_range(&mut prims, &arena, 0, 0, bounds, cbounds);
         let size = root.size();
         nodes = vec_huge(size);
         flatten(root, &mut nodes.spare_capacity_mut()[..size], 0);
         // SAFETY: flatten wrote every one of the `size` slots (each part fills exactly its size).
         unsafe { nodes.set_len(size) };
     }
-    let (mut order, mut tris) = (vec_huge(prims.len()), vec_huge(prims.len()));
-    prims.par_iter().map(|p| (p.index(), triangles[p.index() as usize])).unzip_into_vecs(&mut order, &mut tris);
+    // Each buffer freed as soon as it is done with, so that the next reuses its pages.
+    let mut order = vec_huge(prims.len());
+    prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
+    drop(prims);
+    let mut tris = vec_huge(order.len());
+    order.par_iter().map(|&i| triangles[i as usize]).collect_into_vec(&mut tris);
     Bvh {
         nodes,
         triangles: tris,
@@ -354,25 +402,30 @@ fn split_pair(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
     Some((1, side(&prims[0]), side(&prims[1])))
 }
 
-fn build_range(
+fn build_range<'a>(
     prims: &mut [Prim],
+    arena: &'a Arena,
     offset: usize,
     depth: usize,
     bounds: Aabb,
     cbounds: Aabb,
-) -> Part {
+) -> Part<'a> {
     if prims.len() < PARALLEL_THRESHOLD {
-        let mut out = Vec::with_capacity(2 * prims.len());
-        build_flat(prims, offset, depth, &bounds, &cbounds, &mut out);
-        return Part::Flat(out);
+        // Sequential from here on (no rayon inside), so no other task on this thread borrows it.
+        return SCRATCH.with(|scratch| {
+            let mut out = scratch.borrow_mut();
+            out.clear();
+            build_flat(prims, offset, depth, &bounds, &cbounds, &mut out);
+            Part::Flat(arena.claim(&out))
+        });
     }
     match split(prims, depth, &bounds, &cbounds) {
-        None => Part::Flat(vec![leaf(&bounds, offset, prims.len())]),
+        None => Part::Flat(arena.claim(&[leaf(&bounds, offset, prims.len())])),
         Some((mid, (lb, lcb), (rb, rcb))) => {
             let (left, right) = prims.split_at_mut(mid);
             let children = rayon::join(
-                || build_range(left, offset, depth + 1, lb, lcb),
-                || build_range(right, offset + mid, depth + 1, rb, rcb),
+                || build_range(left, arena, offset, depth + 1, lb, lcb),
+                || build_range(right, arena, offset + mid, depth + 1, rb, rcb),
             );
             Part::Split {
                 node: interior(&bounds),
@@ -545,7 +598,8 @@ fn partition(prims: &mut [Prim], binner: &Binner, axis: usize, bin: usize) -> (u
 fn flatten(part: Part, out: &mut [MaybeUninit<BvhNode>], base: u32) {
     match part {
         Part::Flat(nodes) => {
-            for (o, mut n) in out.iter_mut().zip(nodes) {
+            for (o, &n) in out.iter_mut().zip(nodes) {
+                let mut n = n;
                 if !n.is_leaf() {
                     n.left_or_first += base;
                 }
