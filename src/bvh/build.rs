@@ -4,8 +4,9 @@
 //! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
 //! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp
 //! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
-//! centroid bounds), pairs split without bins, subtrees below the parallel threshold written
-//! straight into flat node arrays, and the large buffers on huge pages (`memory`).
+//! centroid bounds), the largest nodes' splits chosen from a sample, pairs split without bins,
+//! subtrees below the parallel threshold built in a per-thread scratch and kept in one arena,
+//! and the large buffers on huge pages (`memory`): fresh memory costs as much as arithmetic.
 
 use super::memory::vec_huge;
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
@@ -172,7 +173,7 @@ impl Part<'_> {
 /// completion order (`flatten` restores depth-first order, so the tree does not depend on it).
 /// The build so touches about as much fresh memory as the tree holds and frees it in one piece
 /// that the reordered triangles reuse: on this project's virtual machines a first write to a
-/// fresh page costs about 1 ms per MB, as much as the build's arithmetic.
+/// fresh page costs up to about 1 ms per MB (docs/performance.md, session 7).
 struct Arena {
     buf: Vec<BvhNode>,
     base: *mut BvhNode,

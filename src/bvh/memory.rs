@@ -1,7 +1,8 @@
-//! Large build buffers on transparent huge pages. A 2 M-triangle build writes about 340 MB of
-//! fresh memory once (references, nodes, reordered triangles, the wide tree); with 4 KiB pages
-//! each first write is a page fault, and on a virtual machine those faults took a third of the
-//! build's time. Embree's allocator does the same (`hugepages=1`).
+//! Large build buffers on transparent huge pages. A 2 M-triangle build writes a few hundred MB
+//! of fresh memory once (references, nodes, reordered triangles, the wide tree); with 4 KiB pages
+//! each first write is a page fault. On this project's virtual machines touching 256 MB took
+//! about 200 ms with 4 KiB pages and 35 ms with 2 MiB ones. Embree's allocator does the same
+//! (`hugepages=1`).
 
 /// A vector with room for `n` elements whose pages the OS is asked to back with huge pages
 /// (Linux `madvise(MADV_HUGEPAGE)`; elsewhere, or where refused, an ordinary vector).

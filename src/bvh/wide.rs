@@ -69,8 +69,8 @@ impl Bvh {
     }
 }
 
-/// Wide levels below this many are collapsed in one task each (4^6 subtrees are plenty of work
-/// to share among cores).
+/// The wide tree's top levels fan out in parallel; each subtree from this level down is one
+/// sequential task (up to 4^6 of them: plenty to share among cores).
 const PARALLEL_LEVELS: u32 = 6;
 
 /// The binary nodes that wide node `b` holds as its children (see `Bvh::wide`), in slot order.
