@@ -208,3 +208,38 @@ fn gpu_traversal_with_deep_stacks_matches_cpu() {
     }
     assert!(mismatches <= rays.len() / 1000, "{mismatches} rays disagree");
 }
+
+/// The build runs in parallel (subtrees as rayon tasks, an arena filled in completion order,
+/// large nodes binned in chunks and split from a sample): the tree must not depend on the number
+/// of threads or their timing. 100 k triangles reach every parallel path (sampled splits from
+/// 16 384 primitives, chunked binning from 65 536); the big tree must still find the closest hits.
+#[test]
+fn bvh_build_does_not_depend_on_threads() {
+    let mut rng = Pcg64::seed_from_u64(11);
+    let tris = random_mesh(&mut rng, 100_000);
+    let build_with = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let bvh = bvh::build(&tris);
+            let wide = bvh.wide();
+            (bvh, wide)
+        })
+    };
+    let (one, one_wide) = build_with(1);
+    for threads in [2, 5] {
+        let (b, w) = build_with(threads);
+        // Floats compare as values: a parallel reduction may pick either of −0.0 and 0.0.
+        assert!(b.nodes == one.nodes, "binary nodes differ with {threads} threads");
+        assert_eq!(b.order, one.order, "triangle order differs with {threads} threads");
+        assert!(w.nodes == one_wide.nodes, "wide nodes differ with {threads} threads");
+        assert_eq!((w.stack_need, w.depth), (one_wide.stack_need, one_wide.depth));
+    }
+    let mut hits = 0;
+    for r in &random_rays(&mut rng, 200) {
+        let a = one.closest_hit(r).map(|h| h.t);
+        let b = brute_force_closest(&tris, r).map(|h| h.t);
+        assert_eq!(a, b, "closest t differs for {r:?}");
+        hits += a.is_some() as usize;
+    }
+    assert!(hits > 100, "too few hits ({hits}) to test anything");
+}
