@@ -123,12 +123,26 @@ impl Binner {
         let k = truncate(self.position(p).max(Vec4::ZERO).min(self.last));
         [k[0] as usize, k[1] as usize, k[2] as usize]
     }
-    /// Whether `p` falls in a bin at or below `bin` on `axis` (`bin` < the last): the same as
-    /// `bins(p)[axis] <= bin`, on one lane, without the clamp (NaN compares false and goes left).
+    /// The test "binned at or below `bin` on `axis`" (`bin` < the last) for the partition.
+    fn plane(&self, axis: usize, bin: usize) -> Plane {
+        Plane { binner: *self, end: Vec4::splat((bin + 1) as f32), lane: 1 << axis }
+    }
+}
+
+/// A split plane as a bin boundary: the same as `bins(p)[axis] <= bin`, without the clamp (NaN
+/// compares false and goes left), on whole vectors with the axis picked by a mask bit, which
+/// costs less than extracting one lane by a run-time index.
+#[derive(Clone, Copy)]
+struct Plane {
+    binner: Binner,
+    end: Vec4,
+    lane: u32,
+}
+
+impl Plane {
     #[inline(always)]
-    fn left_of(&self, p: &Prim, axis: usize, bin: usize) -> bool {
-        let x = (p.centroid2()[axis] - self.lo2[axis]) * self.scale[axis];
-        !(x >= (bin + 1) as f32)
+    fn left(&self, p: &Prim) -> bool {
+        self.binner.position(p).cmpge(self.end).bitmask() & self.lane == 0
     }
 }
 
@@ -357,16 +371,22 @@ fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
     } else {
         2
     };
-    // NaN keys compare false and stay where they are.
+    // The keys extracted once (a lane picked at run time costs a trip through memory); NaN keys
+    // compare false and stay where they are.
+    let mut keys = [0f32; SWEEP_MAX];
+    for (k, p) in keys.iter_mut().zip(prims.iter()) {
+        *k = p.centroid2().to_array()[axis];
+    }
     for i in 1..n {
-        let p = prims[i];
-        let key = p.centroid2()[axis];
+        let (p, key) = (prims[i], keys[i]);
         let mut j = i;
-        while j > 0 && prims[j - 1].centroid2()[axis] > key {
+        while j > 0 && keys[j - 1] > key {
             prims[j] = prims[j - 1];
+            keys[j] = keys[j - 1];
             j -= 1;
         }
         prims[j] = p;
+        keys[j] = key;
     }
     let mut right_area = [0f32; SWEEP_MAX];
     let mut acc = Aabb::EMPTY;
@@ -599,7 +619,8 @@ fn partition_with<const BOUNDS: bool>(
     axis: usize,
     bin: usize,
 ) -> (usize, (Aabb, Aabb), (Aabb, Aabb)) {
-    let left = |p: &Prim| binner.left_of(p, axis, bin);
+    let plane = binner.plane(axis, bin);
+    let left = |p: &Prim| plane.left(p);
     let (mut lb, mut lcb, mut rb, mut rcb) = (Aabb::EMPTY, Aabb::EMPTY, Aabb::EMPTY, Aabb::EMPTY);
     let add = |b: &mut Aabb, cb: &mut Aabb, p: &Prim| {
         if BOUNDS {

@@ -15,7 +15,7 @@ use glam::Vec3;
 
 /// Flattened node, depth-first: an interior node's first child is the next node and its second
 /// child is `left_or_first`; a leaf (`count` > 0) holds triangles `left_or_first ..+ count`.
-/// Shared with WGSL `BvhNode` (shaders/bvh.wgsl).
+/// Host side only (CPU reference traversal, SAH cost): the GPU gets the 4-wide tree (`wide`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct BvhNode {
