@@ -4,7 +4,7 @@
 //! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
 //! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp
 //! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
-//! centroid bounds), the largest nodes' splits chosen from a sample, pairs split without bins,
+//! centroid bounds), splits of nodes of ≥ 1024 chosen from a sample, pairs split without bins,
 //! subtrees below the parallel threshold built in a per-thread scratch and kept in one arena,
 //! and the large buffers on huge pages (`memory`): fresh memory costs as much as arithmetic.
 
@@ -25,10 +25,11 @@ const MAX_LEAF: usize = 8;
 /// Subtrees at least this large are built as two rayon tasks; smaller ones in one flat array.
 const PARALLEL_THRESHOLD: usize = 4096;
 /// Nodes with at least this many primitives choose their split from every `SAMPLE_STRIDE`th
-/// primitive: their bins are estimates of thousands, the plane barely moves (SAH cost 52.56 ->
-/// 52.53 on the test mesh), and binning was half the streaming through memory at the top levels.
-/// The partition then gathers both sides' bounds itself.
-const SAMPLED: usize = 1 << 14;
+/// primitive (at least 256 samples for 16 bins): the plane barely moves (SAH cost on the 2 M-
+/// triangle test mesh 52.56 unsampled, 52.53 sampled from 16384, 52.55 from 1024, 52.58 from
+/// 512), and binning is half the work of a node's pass. The partition then gathers both sides'
+/// bounds itself.
+const SAMPLED: usize = 1 << 10;
 const SAMPLE_STRIDE: usize = 4;
 /// Nodes with at least this many primitives are binned in parallel chunks.
 const PARALLEL_BINNING: usize = 1 << 16;
