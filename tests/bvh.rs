@@ -219,15 +219,13 @@ fn bvh_build_does_not_depend_on_threads() {
     let tris = random_mesh(&mut rng, 100_000);
     let build_with = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| {
-            let bvh = bvh::build(&tris);
-            let wide = bvh.wide();
-            (bvh, wide)
-        })
+        pool.install(|| bvh::build(&tris))
     };
-    let (one, one_wide) = build_with(1);
+    let one = build_with(1);
+    let one_wide = one.wide();
     for threads in [2, 5] {
-        let (b, w) = build_with(threads);
+        let b = build_with(threads);
+        let w = b.wide();
         // Floats compare as values: a parallel reduction may pick either of −0.0 and 0.0.
         assert!(b.nodes == one.nodes, "binary nodes differ with {threads} threads");
         assert_eq!(b.order, one.order, "triangle order differs with {threads} threads");

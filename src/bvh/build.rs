@@ -6,9 +6,11 @@
 //! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
 //! centroid bounds), splits of nodes of ≥ 1024 chosen from a sample, pairs split without bins,
 //! subtrees below the parallel threshold built in a per-thread scratch and kept in one arena,
-//! and the large buffers on huge pages (`memory`): fresh memory costs as much as arithmetic.
+//! the large buffers on huge pages (`memory`), and the references' and the arena's pages reused
+//! for the flattened nodes and the 4-wide tree: fresh memory costs as much as arithmetic.
 
 use super::memory::vec_huge;
+use super::wide::{self, Bvh4Node};
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
@@ -190,8 +192,11 @@ impl Part<'_> {
 /// that the reordered triangles reuse: on this project's virtual machines a first write to a
 /// fresh page costs up to about 1 ms per MB (docs/performance.md, session 7).
 struct Arena {
-    buf: Vec<BvhNode>,
+    /// Typed as the wide nodes that reuse it after `flatten` (`into_wide`); four binary nodes a
+    /// wide one (the same size and alignment).
+    buf: Vec<Bvh4Node>,
     base: *mut BvhNode,
+    capacity: usize,
     used: AtomicUsize,
 }
 
@@ -202,14 +207,25 @@ unsafe impl Sync for Arena {}
 impl Arena {
     /// Room for every node of a tree over `n` primitives (at most 2n − 1).
     fn new(n: usize) -> Arena {
-        let mut buf = vec_huge(2 * n);
-        let base = buf.as_mut_ptr();
-        Arena { buf, base, used: AtomicUsize::new(0) }
+        const {
+            assert!(std::mem::size_of::<Bvh4Node>() == 4 * std::mem::size_of::<BvhNode>());
+            assert!(std::mem::align_of::<Bvh4Node>() == std::mem::align_of::<BvhNode>());
+        }
+        let mut buf: Vec<Bvh4Node> = vec_huge((2 * n).div_ceil(4));
+        let base = buf.as_mut_ptr().cast::<BvhNode>();
+        Arena { capacity: 4 * buf.capacity(), buf, base, used: AtomicUsize::new(0) }
+    }
+
+    /// The buffer, its claimed pages already faulted in, as an empty vector for the wide tree.
+    fn into_wide(self) -> Vec<Bvh4Node> {
+        let mut buf = self.buf;
+        buf.clear();
+        buf
     }
 
     fn claim(&self, nodes: &[BvhNode]) -> &[BvhNode] {
         let start = self.used.fetch_add(nodes.len(), Ordering::Relaxed);
-        assert!(start + nodes.len() <= self.buf.capacity(), "BVH arena overflow");
+        assert!(start + nodes.len() <= self.capacity, "BVH arena overflow");
         // SAFETY: [start, start + len) lies in the buffer's capacity and no other claim overlaps
         // it; the run is fully written before the shared slice is made.
         unsafe {
@@ -232,7 +248,8 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         "BVH over {} triangles: at most 1.6 G",
         triangles.len()
     );
-    let mut prims: Vec<Prim> = vec_huge(triangles.len());
+    // Room for the nodes too (at most 2n − 1): `into_nodes` reuses the references' pages.
+    let mut prims: Vec<Prim> = vec_huge(2 * triangles.len());
     triangles
         .par_iter()
         .enumerate()
@@ -248,29 +265,50 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
             }
         })
         .collect_into_vec(&mut prims);
-    let mut nodes: Vec<BvhNode> = Vec::new();
-    if !prims.is_empty() {
+    let mut order = vec_huge(prims.len());
+    let (nodes, wide_buf) = if prims.is_empty() {
+        (Vec::new(), Vec::new())
+    } else {
         let (bounds, cbounds) = extent(&prims);
         let arena = Arena::new(prims.len());
         let root = build_range(&mut prims, &arena, 0, 0, bounds, cbounds);
+        prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
         let size = root.size();
-        nodes = vec_huge(size);
+        let mut nodes = into_nodes(prims, size);
         flatten(root, &mut nodes.spare_capacity_mut()[..size], 0);
         // SAFETY: flatten wrote every one of the `size` slots (each part fills exactly its size).
         unsafe { nodes.set_len(size) };
-    }
-    // Each buffer freed as soon as it is done with, so that the next reuses its pages.
-    let mut order = vec_huge(prims.len());
-    prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
-    drop(prims);
+        (nodes, arena.into_wide())
+    };
+    let binary_seconds = start.elapsed().as_secs_f64();
+    let wide = wide::collapse(&nodes, wide_buf);
+    let collapse_seconds = start.elapsed().as_secs_f64() - binary_seconds;
     let mut tris = vec_huge(order.len());
     order.par_iter().map(|&i| triangles[i as usize]).collect_into_vec(&mut tris);
     Bvh {
         nodes,
+        wide,
         triangles: tris,
         order,
         build_seconds: start.elapsed().as_secs_f64(),
+        collapse_seconds,
     }
+}
+
+/// The references' buffer, its pages already faulted in, as an empty vector of at least `size`
+/// nodes: on this project's virtual machines fresh pages cost more than the copy that fills them.
+fn into_nodes(prims: Vec<Prim>, size: usize) -> Vec<BvhNode> {
+    const {
+        assert!(std::mem::size_of::<Prim>() == std::mem::size_of::<BvhNode>());
+        assert!(std::mem::align_of::<Prim>() == std::mem::align_of::<BvhNode>());
+    }
+    if prims.capacity() < size {
+        return vec_huge(size);
+    }
+    let mut prims = std::mem::ManuallyDrop::new(prims);
+    // SAFETY: the allocation came from a Vec of a type of the same size and alignment, with this
+    // capacity; the length is 0, so no value of the old type is read as the new one.
+    unsafe { Vec::from_raw_parts(prims.as_mut_ptr().cast::<BvhNode>(), 0, prims.capacity()) }
 }
 
 /// Bounds and centroid bounds of a run of primitives (in parallel chunks when large).

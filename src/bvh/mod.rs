@@ -16,7 +16,8 @@ use glam::Vec3;
 /// Flattened node, depth-first: an interior node's first child is the next node and its second
 /// child is `left_or_first`; a leaf (`count` > 0) holds triangles `left_or_first ..+ count`.
 /// Host side only (CPU reference traversal, SAH cost): the GPU gets the 4-wide tree (`wide`).
-#[repr(C)]
+/// Aligned as the build's primitive references, whose buffer it reuses.
+#[repr(C, align(16))]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct BvhNode {
     pub lo: [f32; 3],
@@ -45,14 +46,22 @@ pub const INTERSECTION_COST: f32 = 1.0;
 
 pub struct Bvh {
     pub nodes: Vec<BvhNode>,
+    /// The GPU's tree, collapsed from `nodes` in the build (it reuses the build's memory).
+    wide: wide::WideBvh,
     /// Triangles in BVH order, as three vertices each.
     pub triangles: Vec<[Vec3; 3]>,
     /// `order[i]` is the scene index of BVH triangle `i`.
     pub order: Vec<u32>,
+    /// The whole build, and the 4-wide collapse within it.
     pub build_seconds: f64,
+    pub collapse_seconds: f64,
 }
 
 impl Bvh {
+    pub fn wide(&self) -> &wide::WideBvh {
+        &self.wide
+    }
+
     /// Surface area heuristic cost of the whole tree, relative to the root's area.
     pub fn sah_cost(&self) -> f32 {
         let Some(root) = self.nodes.first() else { return 0.0 };

@@ -7,7 +7,7 @@
 //! slowest lane).
 
 use super::memory::vec_huge;
-use super::{Bvh, BvhNode};
+use super::BvhNode;
 use bytemuck::{Pod, Zeroable};
 use rayon::prelude::*;
 use std::mem::MaybeUninit;
@@ -21,7 +21,8 @@ pub const STACK_SIZE: u32 = 64;
 /// Four child boxes, SoA by axis; child k is interior node `child[k]` when `count[k]` is 0, a leaf
 /// of triangles `child[k] ..+ count[k]` otherwise, or nothing when `count[k]` is `EMPTY_SLOT`.
 /// Shared with WGSL `Bvh4Node` (shaders/types.wgsl).
-#[repr(C)]
+/// Aligned as `BvhNode`: the build's arena becomes the wide tree's buffer.
+#[repr(C, align(16))]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Bvh4Node {
     pub lo_x: [f32; 4],
@@ -46,27 +47,25 @@ fn area(n: &BvhNode) -> f32 {
     d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
 }
 
-impl Bvh {
-    /// Collapses the binary tree: each wide node takes its binary node's two children and, while
-    /// it has fewer than four, replaces the interior child of largest surface area by that child's
-    /// two children (the SAH's choice: the child most likely to be entered is opened). Two passes,
-    /// each in parallel over subtrees: one counts each wide subtree's nodes, the other writes
-    /// every subtree into its own slice of the depth-first output.
-    pub fn wide(&self) -> WideBvh {
-        let mut out = WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 };
-        if self.nodes.is_empty() {
-            return out;
-        }
-        let counts: Vec<AtomicU32> = (0..self.nodes.len()).map(|_| AtomicU32::new(0)).collect();
-        let total = count(&self.nodes, 0, &counts, 0) as usize;
-        out.nodes = vec_huge(total);
-        let (need, depth) = emit(&self.nodes, 0, &counts, &mut out.nodes.spare_capacity_mut()[..total], 0, 0);
-        // SAFETY: emit wrote all `total` slots (each subtree fills exactly its counted slice).
-        unsafe { out.nodes.set_len(total) };
-        out.stack_need = need;
-        out.depth = depth;
-        out
+/// Collapses the binary tree: each wide node takes its binary node's two children and, while it
+/// has fewer than four, replaces the interior child of largest surface area by that child's two
+/// children (the SAH's choice: the child most likely to be entered is opened). Two passes, each
+/// in parallel over subtrees: one counts each wide subtree's nodes, the other writes every
+/// subtree into its own slice of the depth-first output: `buf` (empty) where it has the room.
+pub(super) fn collapse(nodes: &[BvhNode], buf: Vec<Bvh4Node>) -> WideBvh {
+    let mut out = WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 };
+    if nodes.is_empty() {
+        return out;
     }
+    let counts: Vec<AtomicU32> = (0..nodes.len()).map(|_| AtomicU32::new(0)).collect();
+    let total = count(nodes, 0, &counts, 0) as usize;
+    out.nodes = if buf.capacity() >= total { buf } else { vec_huge(total) };
+    let (need, depth) = emit(nodes, 0, &counts, &mut out.nodes.spare_capacity_mut()[..total], 0, 0);
+    // SAFETY: emit wrote all `total` slots (each subtree fills exactly its counted slice).
+    unsafe { out.nodes.set_len(total) };
+    out.stack_need = need;
+    out.depth = depth;
+    out
 }
 
 /// The wide tree's top levels fan out in parallel; each subtree from this level down is one

@@ -455,9 +455,8 @@ fn info(path: &Path) -> Result<()> {
         bvh.nodes.len(),
         bvh.depth(),
         bvh.sah_cost(),
-        bvh.build_seconds * 1e3
+        (bvh.build_seconds - bvh.collapse_seconds) * 1e3
     );
-    let t = Instant::now();
     let wide = bvh.wide();
     println!(
         "gpu bvh     4-wide: {} nodes ({} KiB), depth {}, traversal stack {} of {}, collapsed in {:.1} ms; {:.2} M triangles/s overall",
@@ -466,8 +465,8 @@ fn info(path: &Path) -> Result<()> {
         wide.depth,
         wide.stack_need,
         crate::bvh::wide::STACK_SIZE,
-        t.elapsed().as_secs_f64() * 1e3,
-        tris.len() as f64 / (bvh.build_seconds + t.elapsed().as_secs_f64()) / 1e6
+        bvh.collapse_seconds * 1e3,
+        tris.len() as f64 / bvh.build_seconds / 1e6
     );
     match Gpu::new() {
         Ok(g) => {
