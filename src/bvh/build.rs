@@ -188,9 +188,9 @@ impl Part<'_> {
 /// Where sequential subtrees keep their nodes until `flatten`. Each is built in a per-thread
 /// scratch vector (warm in cache, reused) and then claims an exact run of one buffer, in
 /// completion order (`flatten` restores depth-first order, so the tree does not depend on it).
-/// The build so touches about as much fresh memory as the tree holds and frees it in one piece
-/// that the reordered triangles reuse: on this project's virtual machines a first write to a
-/// fresh page costs up to about 1 ms per MB (docs/performance.md, session 7).
+/// The build so touches about as much fresh memory as the tree holds, and the 4-wide tree then
+/// reuses those pages: on this project's virtual machines a first write to a fresh page costs
+/// up to about 1 ms per MB (docs/performance.md, sessions 7 and 8).
 struct Arena {
     /// Typed as the wide nodes that reuse it after `flatten` (`into_wide`); four binary nodes a
     /// wide one (the same size and alignment).
