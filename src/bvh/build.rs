@@ -9,7 +9,7 @@
 //! the large buffers on huge pages (`memory`), and the references' and the arena's pages reused
 //! for the flattened nodes and the 4-wide tree: fresh memory costs as much as arithmetic.
 
-use super::memory::vec_huge;
+use super::memory::{recycle, vec_huge};
 use super::wide::{self, Bvh4Node};
 use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
 use glam::{Vec3, Vec4};
@@ -192,11 +192,8 @@ impl Part<'_> {
 /// reuses those pages: on this project's virtual machines a first write to a fresh page costs
 /// up to about 1 ms per MB (docs/performance.md, sessions 7 and 8).
 struct Arena {
-    /// Typed as the wide nodes that reuse it after `flatten` (`into_wide`); four binary nodes a
-    /// wide one (the same size and alignment).
-    buf: Vec<Bvh4Node>,
+    buf: Vec<BvhNode>,
     base: *mut BvhNode,
-    capacity: usize,
     used: AtomicUsize,
 }
 
@@ -205,27 +202,22 @@ struct Arena {
 unsafe impl Sync for Arena {}
 
 impl Arena {
-    /// Room for every node of a tree over `n` primitives (at most 2n − 1).
+    /// Room for every node of a tree over `n` primitives (at most 2n − 1), in whole wide nodes
+    /// (four binary ones each) for `into_wide`.
     fn new(n: usize) -> Arena {
-        const {
-            assert!(std::mem::size_of::<Bvh4Node>() == 4 * std::mem::size_of::<BvhNode>());
-            assert!(std::mem::align_of::<Bvh4Node>() == std::mem::align_of::<BvhNode>());
-        }
-        let mut buf: Vec<Bvh4Node> = vec_huge((2 * n).div_ceil(4));
-        let base = buf.as_mut_ptr().cast::<BvhNode>();
-        Arena { capacity: 4 * buf.capacity(), buf, base, used: AtomicUsize::new(0) }
+        let mut buf = vec_huge((2 * n).next_multiple_of(4));
+        let base = buf.as_mut_ptr();
+        Arena { buf, base, used: AtomicUsize::new(0) }
     }
 
     /// The buffer, its claimed pages already faulted in, as an empty vector for the wide tree.
     fn into_wide(self) -> Vec<Bvh4Node> {
-        let mut buf = self.buf;
-        buf.clear();
-        buf
+        recycle(self.buf)
     }
 
     fn claim(&self, nodes: &[BvhNode]) -> &[BvhNode] {
         let start = self.used.fetch_add(nodes.len(), Ordering::Relaxed);
-        assert!(start + nodes.len() <= self.capacity, "BVH arena overflow");
+        assert!(start + nodes.len() <= self.buf.capacity(), "BVH arena overflow");
         // SAFETY: [start, start + len) lies in the buffer's capacity and no other claim overlaps
         // it; the run is fully written before the shared slice is made.
         unsafe {
@@ -248,7 +240,7 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         "BVH over {} triangles: at most 1.6 G",
         triangles.len()
     );
-    // Room for the nodes too (at most 2n − 1): `into_nodes` reuses the references' pages.
+    // Room for the nodes too (at most 2n − 1), which reuse the references' pages.
     let mut prims: Vec<Prim> = vec_huge(2 * triangles.len());
     triangles
         .par_iter()
@@ -274,7 +266,9 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         let root = build_range(&mut prims, &arena, 0, 0, bounds, cbounds);
         prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
         let size = root.size();
-        let mut nodes = into_nodes(prims, size);
+        // The references' pages, already faulted in, hold the nodes (`prims` has room for 2n).
+        let mut nodes: Vec<BvhNode> = recycle(prims);
+        nodes.reserve(size);
         flatten(root, &mut nodes.spare_capacity_mut()[..size], 0);
         // SAFETY: flatten wrote every one of the `size` slots (each part fills exactly its size).
         unsafe { nodes.set_len(size) };
@@ -293,22 +287,6 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         build_seconds: start.elapsed().as_secs_f64(),
         collapse_seconds,
     }
-}
-
-/// The references' buffer, its pages already faulted in, as an empty vector of at least `size`
-/// nodes: on this project's virtual machines fresh pages cost more than the copy that fills them.
-fn into_nodes(prims: Vec<Prim>, size: usize) -> Vec<BvhNode> {
-    const {
-        assert!(std::mem::size_of::<Prim>() == std::mem::size_of::<BvhNode>());
-        assert!(std::mem::align_of::<Prim>() == std::mem::align_of::<BvhNode>());
-    }
-    if prims.capacity() < size {
-        return vec_huge(size);
-    }
-    let mut prims = std::mem::ManuallyDrop::new(prims);
-    // SAFETY: the allocation came from a Vec of a type of the same size and alignment, with this
-    // capacity; the length is 0, so no value of the old type is read as the new one.
-    unsafe { Vec::from_raw_parts(prims.as_mut_ptr().cast::<BvhNode>(), 0, prims.capacity()) }
 }
 
 /// Bounds and centroid bounds of a run of primitives (in parallel chunks when large).

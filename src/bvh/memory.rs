@@ -12,6 +12,21 @@ pub fn vec_huge<T>(n: usize) -> Vec<T> {
     v
 }
 
+/// An empty vector of `U` in `v`'s allocation, so that its pages, already faulted in, are
+/// reused: `T` and `U` must have the same alignment and the allocation hold a whole number of
+/// `U`s.
+pub fn recycle<T: Copy, U>(v: Vec<T>) -> Vec<U> {
+    const { assert!(std::mem::align_of::<T>() == std::mem::align_of::<U>()) };
+    let bytes = v.capacity() * std::mem::size_of::<T>();
+    let size = std::mem::size_of::<U>();
+    assert!(size > 0 && bytes % size == 0, "recycle: {bytes} bytes are not a whole number of {size}-byte values");
+    let mut v = std::mem::ManuallyDrop::new(v);
+    // SAFETY: the allocation came from a Vec with the same alignment and as many bytes as
+    // `bytes / size` values of `U` take; the length is 0, so no `T` is read as a `U`, and `T` is
+    // `Copy`, so leaving its values undropped loses nothing.
+    unsafe { Vec::from_raw_parts(v.as_mut_ptr().cast::<U>(), 0, bytes / size) }
+}
+
 #[cfg(target_os = "linux")]
 fn advise_huge(start: usize, len: usize) {
     const HUGE: usize = 2 << 20;
