@@ -14,3 +14,11 @@ fn record_largest_sample(v: f32, li: u32) {
         atomicMax(&stats[S_MAX_SAMPLE], atomicLoad(&wg_largest));
     }
 }
+
+// Adds n to the 64-bit counter stats[slot], stats[slot + 1] (low word first).
+fn add64(slot: u32, n: u32) {
+    let old = atomicAdd(&stats[slot], n);
+    if old + n < n {
+        atomicAdd(&stats[slot + 1u], 1u); // carry
+    }
+}

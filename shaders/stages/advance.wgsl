@@ -1,11 +1,5 @@
 // advance: turns the queues shade filled into this bounce's shadow queue and the next bounce's
 // ray queue, writes their indirect dispatch sizes, and counts traced rays. One invocation.
-fn add64(slot: u32, n: u32) {
-    let old = atomicAdd(&stats[slot], n);
-    if old + n < n {
-        atomicAdd(&stats[slot + 1u], 1u); // carry
-    }
-}
 
 @compute @workgroup_size(1)
 fn advance() {

@@ -8,9 +8,6 @@ fn generate(@builtin(global_invocation_id) gid: vec3u) {
     if i >= batch.batch_size {
         return;
     }
-    let slot = batch.batch_start + i;
-    var rng = 0u;
-    let ray = camera_sample(slot, &rng);
-    paths[i] = PathState(ray.o, slot, ray.d, 0u, vec3f(1.0), 0.0, vec3f(0.0), rng);
+    paths[i] = start_path(i);
     queue_in[i] = i;
 }

@@ -1,6 +1,8 @@
 // shade (path tracing): emission with MIS, next-event estimation (a shadow ray to a light
-// chosen ∝ power), BSDF sampling and Russian roulette; continuing paths enter the next queue.
-
+// chosen ∝ power), BSDF sampling and Russian roulette (path.wgsl); continuing paths enter the
+// next queue. The path is stored once, after every branch: a CPU adapter runs both sides of a
+// branch under a mask and lavapipe stores lane by lane, so each store site costs every
+// invocation (one site per early return had cost 20 % of this stage there).
 @compute @workgroup_size(WORKGROUP)
 fn shade(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
@@ -10,101 +12,20 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     let p = queue_in[i];
     var path = paths[p];
     let hit = hits[p];
-    var rng = path.rng;
+    var alive = false;
+    var shadow = no_shadow_ray();
     if hit.tri == MISS {
-        // The environment, MIS-weighted against its own next-event estimation.
-        if HAS_ENVIRONMENT {
-            let eh = env_hit(path.dir);
-            var w = 1.0;
-            if path.pdf_dir > 0.0 {
-                w = power_heuristic(path.pdf_dir, eh.pdf_li);
-            }
-            path.radiance += path.throughput * eh.le * w;
-        }
-        paths[p] = path;
-        return;
+        shade_miss(&path);
+    } else {
+        alive = shade_surface(&path, p, hit, &shadow);
     }
-    let si = make_interaction(hit);
-    let m = material_at(load_material(si.material), hit.tri, hit.b1, hit.b2);
-    let wo = -path.dir;
-    // Beer–Lambert over the segment just travelled inside a solid dielectric.
-    if HAS_ABSORPTION && m.kind == MAT_DIELECTRIC && dot(si.ng, wo) < 0.0 {
-        path.throughput *= exp(-m.sigma * hit.t);
-    }
-
-    // s = 0 in BDPT terms: the path found an emitter by itself.
-    if HAS_AREA_LIGHTS && si.light != NO_LIGHT {
-        let le = area_le(load_light(si.light), si.ng, wo) * emission_scale(m, hit.tri, hit.b1, hit.b2);
-        if any(le > vec3f(0.0)) {
-            var w = 1.0;
-            if path.pdf_dir > 0.0 {
-                w = power_heuristic(path.pdf_dir, pdf_li_area(si.light, path.origin, si.p, si.ng));
-            }
-            path.radiance += path.throughput * le * w;
-        }
-    }
-    if path.depth >= globals.max_depth {
-        paths[p] = path;
-        return;
-    }
-
-    // Next-event estimation.
-    let u_sel = rng_next(&rng);
-    let u_light = vec3f(rng_next(&rng), rng_next2(&rng));
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !is_delta_bsdf(m) {
-        let ls = sample_li(si.p, u_sel, u_light);
-        if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
-            let wi = normalize(ls.p - si.p);
-            let f = bsdf_eval(m, wo, wi, si.ng, si.ns, false);
-            if any(f > vec3f(0.0)) {
-                var w = 1.0;
-                if !ls.is_delta {
-                    w = power_heuristic(ls.pdf, bsdf_pdf(m, wo, wi, si.ng, si.ns));
-                }
-                let contrib = path.throughput * f * ls.li * (w / ls.pdf);
-                if is_finite3(contrib) {
-                    let o = offset_ray_origin(si.p, si.p_err, si.ng, wi);
-                    var target_p = ls.p;
-                    if !ls.is_delta {
-                        target_p = offset_ray_origin(ls.p, ls.p_err, ls.n, o - ls.p);
-                    }
-                    let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
-                    // Unnormalised direction: t in (0, 1 − ε) reaches just short of the light.
-                    shadow_rays[k] = ShadowRay(o, 1.0 - 1e-4, target_p - o, p, contrib, 0u);
-                }
-            }
-        }
-    }
-
-    // BSDF sampling continues the path.
-    let u_lobe = rng_next(&rng);
-    let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), false);
-    path.rng = rng;
-    if !bs.ok {
-        paths[p] = path;
-        return;
-    }
-    path.throughput *= bs.weight;
-    path.depth += 1u;
-    // Russian roulette (pbrt-v4): survive with probability max component of the throughput.
-    if path.depth >= globals.rr_depth {
-        let q = max(0.0, 1.0 - max3(path.throughput));
-        if rng_next(&rng) < q {
-            path.rng = rng;
-            paths[p] = path;
-            return;
-        }
-        path.throughput /= 1.0 - q;
-        path.rng = rng;
-    }
-    if !(max3(path.throughput) > 0.0) || !is_finite3(path.throughput) {
-        paths[p] = path;
-        return;
-    }
-    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
-    path.dir = bs.wi;
-    path.pdf_dir = select(bs.pdf, 0.0, bs.delta); // after a delta lobe, emission counts fully
     paths[p] = path;
-    let k = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
-    queue_out[k] = p;
+    if shadow.t_max > 0.0 {
+        let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
+        shadow_rays[k] = shadow;
+    }
+    if alive {
+        let k = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
+        queue_out[k] = p;
+    }
 }

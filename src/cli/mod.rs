@@ -6,7 +6,7 @@ pub mod shares;
 use crate::film::exr_io::rgb_channels;
 use crate::film::{write_image, ImageFormat};
 use crate::gpu::Gpu;
-use crate::render::{Connections, Integrator, MisHeuristic, RenderSettings, Renderer, StageTimes};
+use crate::render::{Connections, Integrator, Kernel, MisHeuristic, RenderSettings, Renderer, StageTimes};
 use crate::scene::{load_gltf, Scene};
 use anyhow::{bail, Result};
 use clap::{Args, Parser, Subcommand};
@@ -78,6 +78,11 @@ pub struct SettingsArgs {
     /// or `cache` (to N_c vertices drawn from all light subpaths of the batch).
     #[arg(long, value_enum, default_value_t = Connections::Paired)]
     pub connections: Connections,
+    /// Path tracing's dispatch: `wavefront` (a dispatch per stage and bounce, per-stage GPU
+    /// times), `megakernel` (one loop per invocation, the path in registers) or `auto` (the
+    /// megakernel on CPU adapters such as lavapipe, the wavefront on GPUs). Same image either way.
+    #[arg(long, value_enum, default_value_t = Kernel::Auto)]
+    pub kernel: Kernel,
     /// Vertex merging's initial radius in scene units (vcm, ppm) [default: 0.003 × the radius
     /// of the scene's bounding sphere].
     #[arg(long)]
@@ -123,6 +128,7 @@ impl SettingsArgs {
             batch_size: self.batch,
             mis: self.mis,
             connections: self.connections,
+            kernel: self.kernel,
             general_pipelines: false,
             strategy_depth: None,
             count_traversal: false,
@@ -512,8 +518,13 @@ fn bench(a: BenchArgs) -> Result<()> {
         println!();
         println!("integrator     {integrator}");
         println!(
-            "settings       {}×{}, {} spp, max depth {}, batch {} paths",
-            settings.width, settings.height, a.spp, settings.max_depth, r.batch_size
+            "settings       {}×{}, {} spp, max depth {}, batch {} paths, {}",
+            settings.width,
+            settings.height,
+            a.spp,
+            settings.max_depth,
+            r.batch_size,
+            if r.megakernel { "megakernel" } else { "wavefront" }
         );
         println!("wall time      {wall:.3} s");
         println!("paths/s        {} (one camera and/or light path per pixel sample)", si(pixels * a.spp as f64 / wall));

@@ -122,6 +122,28 @@ pub fn strategy_of(k: u32, depth: u32) -> Strategy {
     Strategy { s, t: d + 2 - s, merge: false }
 }
 
+/// How path tracing's bounces are dispatched.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Kernel {
+    /// The megakernel on CPU adapters (lavapipe), the wavefront on GPUs.
+    Auto,
+    /// One dispatch per stage and bounce (generate, intersect, shade, advance, shadow), the state
+    /// in storage between them: what a GPU wants, and per-stage GPU times.
+    Wavefront,
+    /// One loop per invocation over its paths' bounces, the path in registers (path tracing only).
+    Megakernel,
+}
+
+impl fmt::Display for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Kernel::Auto => "auto",
+            Kernel::Wavefront => "wavefront",
+            Kernel::Megakernel => "megakernel",
+        })
+    }
+}
+
 /// How BDPT's camera vertices find light vertices to connect to (s ≥ 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Connections {
@@ -156,6 +178,8 @@ pub struct RenderSettings {
     pub mis: MisHeuristic,
     /// BDPT's connections: paired light subpaths or the light vertex cache.
     pub connections: Connections,
+    /// Wavefront or megakernel (`Kernel::Auto`: by the adapter's kind).
+    pub kernel: Kernel,
     /// Build pipelines for every feature instead of the scene's own (for measuring what
     /// specialisation buys).
     pub general_pipelines: bool,
@@ -192,6 +216,7 @@ impl Default for RenderSettings {
             batch_size: None,
             mis: MisHeuristic::Balance,
             connections: Connections::Paired,
+            kernel: Kernel::Auto,
             general_pipelines: false,
             strategy_depth: None,
             sample_offset: 0,

@@ -13,7 +13,7 @@
 
 use super::profiler::{Profiler, StageTimes};
 use super::scene_gpu::{bind_all, storage_layout, SceneGpu};
-use super::{merge_strategy_count, strategy_count, strategy_of, Connections, Integrator, MisHeuristic, RenderSettings, Stats, Strategy};
+use super::{merge_strategy_count, strategy_count, strategy_of, Connections, Integrator, Kernel, MisHeuristic, RenderSettings, Stats, Strategy};
 use crate::film::Film;
 use crate::gpu::layout::{self, BatchParams, ConnectionRay, FilmPixel, Globals, Hit, LightVertex, PathState, ShadowRay, SubpathState, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
@@ -36,7 +36,11 @@ pub const CACHE_GROUP: u32 = 4096;
 const BOUNCES_PER_CHECK: usize = 8;
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
-fn stage_list(integrator: Integrator) -> Vec<(&'static str, bool)> {
+/// Paths each megakernel invocation traces one after the other: enough that the spread of their
+/// summed lengths, which the SIMD group waits for, is small against the sum.
+const MEGAKERNEL_PATHS: u32 = 32;
+
+fn stage_list(integrator: Integrator, megakernel: bool) -> Vec<(&'static str, bool)> {
     const BDPT: [(&str, bool); 9] = [
         ("generate_light", true),
         ("intersect", false),
@@ -52,6 +56,7 @@ fn stage_list(integrator: Integrator) -> Vec<(&'static str, bool)> {
     // subpaths start.
     const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
     match integrator {
+        Integrator::Pt if megakernel => vec![("megakernel", false), ("accumulate", false)],
         Integrator::Pt => vec![("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
         Integrator::Lt => vec![("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
         Integrator::Bdpt => BDPT.to_vec(),
@@ -71,6 +76,8 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pub scene: SceneGpu,
     pub settings: RenderSettings,
+    /// Path tracing runs as the megakernel (the settings' `Kernel`, resolved for this adapter).
+    pub megakernel: bool,
     pub camera: Camera,
     pub batch_size: u32,
     pipelines: HashMap<&'static str, (wgpu::ComputePipeline, bool)>,
@@ -132,6 +139,12 @@ impl Renderer {
         }
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
+        let megakernel = match settings.kernel {
+            Kernel::Auto => !bidirectional && gpu.info.device_type == wgpu::DeviceType::Cpu,
+            Kernel::Wavefront => false,
+            Kernel::Megakernel if bidirectional => bail!("--kernel megakernel is path tracing's (--integrator pt); {integrator} runs as a wavefront"),
+            Kernel::Megakernel => true,
+        };
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
         // m ≥ 1 with k + m ≤ D; merged (VCM, PPM) with those with k + m ≤ D + 1.
         let max_lv = match integrator {
@@ -289,6 +302,8 @@ impl Renderer {
             mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
                 mods.extend(["mis", "splat", "connection", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
+            } else {
+                mods.push("path");
             }
             let path = format!("stages/{name}");
             mods.push(&path);
@@ -336,7 +351,7 @@ impl Renderer {
             None
         };
         let mut pipelines = HashMap::new();
-        for (name, control) in stage_list(integrator) {
+        for (name, control) in stage_list(integrator, megakernel) {
             if name == "cache_light_vertices" && !cache {
                 continue; // only the stages the settings need
             }
@@ -380,6 +395,7 @@ impl Renderer {
             merge_r0: settings.radius.unwrap_or(DEFAULT_RADIUS_FACTOR * scene.scene_radius),
             scene,
             settings,
+            megakernel,
             camera,
             batch_size,
             pipelines,
@@ -460,6 +476,11 @@ impl Renderer {
     fn encode_batch(&mut self, enc: &mut wgpu::CommandEncoder, pending: &mut Vec<(u32, BatchParams)>, params_offset: u32, size: u32) {
         let groups = size.div_ceil(WORKGROUP);
         match self.settings.integrator {
+            Integrator::Pt if self.megakernel => {
+                let invocations = size.div_ceil(MEGAKERNEL_PATHS);
+                self.stage(enc, "megakernel", 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
+                self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
+            }
             Integrator::Pt => {
                 self.subpaths(enc, pending, params_offset, groups, "generate", "shade", "shadow");
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
