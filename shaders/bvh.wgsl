@@ -7,7 +7,11 @@ const STACK_SIZE: u32 = 64u; // src/bvh/wide.rs STACK_SIZE
 // on every call (WGSL semantics), which costs more than the traversal of a small scene on
 // lavapipe, while workgroup memory is not (zero_initialize_workgroup_memory = false) and is only
 // touched by deep traversals.
-const STACK_REGS: u32 = 8u;
+const STACK_REGS: u32 = 8u; // src/bvh/wide.rs STACK_REGS
+// Whether this scene's tree can need more than STACK_REGS entries (the host knows its
+// `stack_need`): without, the spill code is compiled out, which a CPU adapter would otherwise
+// run under a mask on every push and pop.
+override STACK_SPILL: bool = true;
 var<workgroup> stack_spill: array<u32, WORKGROUP * (STACK_SIZE - STACK_REGS)>;
 const EMPTY_SLOT: u32 = 0xffffffffu;
 
@@ -142,7 +146,7 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
         }
         let n = load_node(top0.x);
         var refill = 0u;
-        if sp > STACK_REGS {
+        if STACK_SPILL && sp > STACK_REGS {
             refill = stack_spill[spill + sp - STACK_REGS - 1u];
         }
         top0 = vec4u(top0.yzw, top1.x);
@@ -229,7 +233,7 @@ fn sort_pair(da: ptr<function, f32>, ca: ptr<function, u32>, db: ptr<function, f
 
 // Pushes node x when `valid`: the register part shifts down, its bottom entry spills.
 fn push_node(top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, x: u32, valid: bool, spill: u32) {
-    if valid && *sp >= STACK_REGS {
+    if STACK_SPILL && valid && *sp >= STACK_REGS {
         stack_spill[spill + *sp - STACK_REGS] = (*top1).w;
     }
     *top1 = select(*top1, vec4u((*top0).w, (*top1).xyz), valid);

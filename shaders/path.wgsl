@@ -14,6 +14,16 @@ fn no_shadow_ray() -> ShadowRay {
     return ShadowRay(vec3f(0.0), 0.0, vec3f(0.0), 0u, vec3f(0.0), 0u);
 }
 
+// Shading of the path's hit (or of the environment it escaped to); true when it continues, its
+// next-event shadow ray, if any, in *shadow.
+fn shade_path(path: ptr<function, PathState>, p: u32, hit: Hit, shadow: ptr<function, ShadowRay>) -> bool {
+    if hit.tri == MISS {
+        shade_miss(path);
+        return false;
+    }
+    return shade_surface(path, p, hit, shadow);
+}
+
 // The environment seen by a path that left the scene, MIS-weighted against its own next-event
 // estimation.
 fn shade_miss(path: ptr<function, PathState>) {

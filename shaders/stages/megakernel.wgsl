@@ -22,13 +22,8 @@ fn megakernel(
         loop {
             let hit = trace(path.origin, path.dir, F32_MAX, false, lane);
             rays += 1u;
-            var alive = false;
             var shadow = no_shadow_ray();
-            if hit.tri == MISS {
-                shade_miss(&path);
-            } else {
-                alive = shade_surface(&path, p, hit, &shadow);
-            }
+            let alive = shade_path(&path, p, hit, &shadow);
             if shadow.t_max > 0.0 {
                 shadow_traced += 1u;
                 if trace(shadow.origin, shadow.dir, shadow.t_max, true, lane).tri == MISS {

@@ -12,13 +12,8 @@ fn shade(@builtin(global_invocation_id) gid: vec3u) {
     let p = queue_in[i];
     var path = paths[p];
     let hit = hits[p];
-    var alive = false;
     var shadow = no_shadow_ray();
-    if hit.tri == MISS {
-        shade_miss(&path);
-    } else {
-        alive = shade_surface(&path, p, hit, &shadow);
-    }
+    let alive = shade_path(&path, p, hit, &shadow);
     paths[p] = path;
     if shadow.t_max > 0.0 {
         let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);

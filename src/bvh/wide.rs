@@ -17,6 +17,9 @@ use std::sync::atomic::{AtomicU32, Ordering};
 pub const EMPTY_SLOT: u32 = u32::MAX;
 /// The GPU traversal stack holds this many node indices (shaders/bvh.wgsl `STACK_SIZE`).
 pub const STACK_SIZE: u32 = 64;
+/// Of those, the top entries kept in registers (shaders/bvh.wgsl `STACK_REGS`): a tree that
+/// never needs more has its pipelines built without the spill code (`STACK_SPILL`).
+pub const STACK_REGS: u32 = 8;
 
 /// Four child boxes, SoA by axis; child k is interior node `child[k]` when `count[k]` is 0, a leaf
 /// of triangles `child[k] ..+ count[k]` otherwise, or nothing when `count[k]` is `EMPTY_SLOT`.

@@ -517,6 +517,7 @@ impl SceneGpu {
             ("HAS_THIN", b(self.features.thin_dielectric)),
             ("HAS_ABSORPTION", b(self.features.absorption)),
             ("DATA_LAYER_SHIFT", self.data_layout.layer_shift as f64),
+            ("STACK_SPILL", b(self.wide_stack > crate::bvh::wide::STACK_REGS)),
         ]
     }
 }
