@@ -1,8 +1,23 @@
+// Light tracing's megakernel traces each connection where it is made and splats it at once;
+// the wavefront queues it for `connect`, which does the same.
+override INLINE_CONNECTIONS: bool = false;
+// The megakernel's local_invocation_index (the traversal stack's lane) and the connection rays
+// it has traced.
+var<private> inline_lane: u32;
+var<private> inline_connections: u32;
+
 // Connection rays of light tracing and BDPT: queued by the shade stages, traced by `connect`.
 fn push_connection(r: ConnectionRay) {
     if !is_finite3(r.contrib) || !(max3(r.contrib) > 0.0) {
         if !is_finite3(r.contrib) {
             atomicAdd(&stats[S_NONFINITE], 1u);
+        }
+        return;
+    }
+    if INLINE_CONNECTIONS {
+        inline_connections += 1u;
+        if trace(r.origin, r.dir, r.t_max, true, inline_lane).tri == MISS {
+            splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
         }
         return;
     }
@@ -21,37 +36,49 @@ fn connection_between(p: vec3f, p_err: vec3f, n_p: vec3f, q: vec3f, q_err: vec3f
     return array<vec3f, 2>(o, t - o);
 }
 
-// Extends subpath p past vertex si: samples the BSDF (importance transport for light subpaths),
-// updates the MIS quantities, applies Russian roulette, and queues the continuation ray.
+// Extends subpath p past vertex si and queues the continuation ray (`continue_subpath`).
 fn extend_subpath(p: u32, path_in: SubpathState, m: Material, si: Interaction, wo: vec3f, importance: bool) {
     var path = path_in;
-    var rng = path.rng;
+    if continue_subpath(&path, m, si, wo, importance) {
+        queue_subpath(p, path);
+    }
+}
+
+// Subpath p continues: stored, and queued for the next bounce.
+fn queue_subpath(p: u32, path: SubpathState) {
+    paths[p] = path;
+    let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
+    queue_out[n] = p;
+}
+
+// Continues *path past vertex si: samples the BSDF (importance transport for light subpaths),
+// updates the MIS quantities and applies Russian roulette; true when it goes on.
+fn continue_subpath(path: ptr<function, SubpathState>, m: Material, si: Interaction, wo: vec3f, importance: bool) -> bool {
+    var rng = (*path).rng;
     let u_lobe = rng_next(&rng);
     let bs = bsdf_sample(m, wo, si.ng, si.ns, vec3f(u_lobe, rng_next2(&rng)), importance);
     if !bs.ok {
-        return;
+        return false;
     }
-    advance_mis(&path, m, si, wo, bs);
-    path.beta *= bs.weight;
-    if path.length >= globals.rr_depth {
+    advance_mis(path, m, si, wo, bs);
+    (*path).beta *= bs.weight;
+    if (*path).length >= globals.rr_depth {
         // Survive with probability the max component of the throughput relative to the
         // subpath's start (pbrt-v4 uses the absolute throughput, which for light subpaths scales
         // with the light's area and brightness: a 10⁻⁴ m scene then kills nearly every light
         // subpath, unbiased but with hardly any of them surviving to carry the light).
-        let q = max(0.0, 1.0 - max3(path.beta) * path.rr_norm);
+        let q = max(0.0, 1.0 - max3((*path).beta) * (*path).rr_norm);
         if rng_next(&rng) < q {
-            return;
+            return false;
         }
-        path.beta /= 1.0 - q;
+        (*path).beta /= 1.0 - q;
     }
-    if !(max3(path.beta) > 0.0) || !is_finite3(path.beta) {
-        return;
+    if !(max3((*path).beta) > 0.0) || !is_finite3((*path).beta) {
+        return false;
     }
-    path.rng = rng;
-    path.origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
-    path.dir = bs.wi;
-    path.length += 1u;
-    paths[p] = path;
-    let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
-    queue_out[n] = p;
+    (*path).rng = rng;
+    (*path).origin = offset_ray_origin(si.p, si.p_err, si.ng, bs.wi);
+    (*path).dir = bs.wi;
+    (*path).length += 1u;
+    return true;
 }

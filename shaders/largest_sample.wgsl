@@ -22,3 +22,9 @@ fn add64(slot: u32, n: u32) {
         atomicAdd(&stats[slot + 1u], 1u); // carry
     }
 }
+
+// Rays traced (closest-hit, then shadow or connection rays), as `advance` counts them.
+fn count_rays(closest: u32, shadow: u32) {
+    add64(S_RAYS, closest);
+    add64(S_SHADOW, shadow);
+}

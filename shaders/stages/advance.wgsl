@@ -6,8 +6,7 @@ fn advance() {
     let traced = atomicLoad(&counters[Q_RAYS]);
     let next = atomicLoad(&counters[Q_RAYS_NEXT]);
     let shadow = atomicLoad(&counters[Q_SHADOW_NEXT]);
-    add64(S_RAYS, traced);
-    add64(S_SHADOW, shadow);
+    count_rays(traced, shadow);
     atomicStore(&counters[Q_RAYS], next);
     atomicStore(&counters[Q_RAYS_NEXT], 0u);
     atomicStore(&counters[Q_SHADOW], shadow);

@@ -34,14 +34,12 @@ fn megakernel(
                 // What accumulate reads.
                 paths[p].pixel = path.pixel;
                 paths[p].radiance = path.radiance;
-                p += stride;
-                if p >= batch.batch_size {
+                if !next_slot(&p, stride) {
                     break;
                 }
                 path = start_path(p);
             }
         }
     }
-    add64(S_RAYS, rays);
-    add64(S_SHADOW, shadow_traced);
+    count_rays(rays, shadow_traced);
 }

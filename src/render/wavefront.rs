@@ -58,6 +58,7 @@ fn stage_list(integrator: Integrator, megakernel: bool) -> Vec<(&'static str, bo
     match integrator {
         Integrator::Pt if megakernel => vec![("megakernel", false), ("accumulate", false)],
         Integrator::Pt => vec![("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
+        Integrator::Lt if megakernel => vec![("megakernel_light", false), ("splat", false)],
         Integrator::Lt => vec![("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
         Integrator::Bdpt => BDPT.to_vec(),
         Integrator::Vcm | Integrator::Ppm => [&BDPT[..6], &GRID[..], &BDPT[6..]].concat(),
@@ -76,7 +77,8 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pub scene: SceneGpu,
     pub settings: RenderSettings,
-    /// Path tracing runs as the megakernel (the settings' `Kernel`, resolved for this adapter).
+    /// Path or light tracing runs as a megakernel (the settings' `Kernel`, resolved for this
+    /// adapter).
     pub megakernel: bool,
     pub camera: Camera,
     pub batch_size: u32,
@@ -139,10 +141,13 @@ impl Renderer {
         }
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
+        let has_megakernel = matches!(integrator, Integrator::Pt | Integrator::Lt);
         let megakernel = match settings.kernel {
-            Kernel::Auto => !bidirectional && gpu.info.device_type == wgpu::DeviceType::Cpu,
+            Kernel::Auto => has_megakernel && gpu.info.device_type == wgpu::DeviceType::Cpu,
             Kernel::Wavefront => false,
-            Kernel::Megakernel if bidirectional => bail!("--kernel megakernel is path tracing's (--integrator pt); {integrator} runs as a wavefront"),
+            Kernel::Megakernel if !has_megakernel => {
+                bail!("--kernel megakernel is for path and light tracing (--integrator pt or lt); {integrator} runs as a wavefront")
+            }
             Kernel::Megakernel => true,
         };
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
@@ -292,6 +297,7 @@ impl Renderer {
         overrides.push(("VERTEX_CONNECTION", if integrator == Integrator::Ppm { 0.0 } else { 1.0 }));
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
+        overrides.push(("INLINE_CONNECTIONS", if megakernel && integrator == Integrator::Lt { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
             let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
@@ -301,7 +307,7 @@ impl Renderer {
             mods.extend(&feature_modules);
             mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
-                mods.extend(["mis", "splat", "connection", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
+                mods.extend(["mis", "splat", "connection", "light_path", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
             } else {
                 mods.push("path");
             }
@@ -484,6 +490,10 @@ impl Renderer {
             Integrator::Pt => {
                 self.subpaths(enc, pending, params_offset, groups, "generate", "shade", "shadow");
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
+            }
+            Integrator::Lt if self.megakernel => {
+                let invocations = size.div_ceil(MEGAKERNEL_PATHS);
+                self.stage(enc, "megakernel_light", 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
             }
             Integrator::Lt => self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect"),
             Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => {
