@@ -78,9 +78,10 @@ pub struct SettingsArgs {
     /// or `cache` (to N_c vertices drawn from all light subpaths of the batch).
     #[arg(long, value_enum, default_value_t = Connections::Paired)]
     pub connections: Connections,
-    /// Path tracing's dispatch: `wavefront` (a dispatch per stage and bounce, per-stage GPU
-    /// times), `megakernel` (one loop per invocation, the path in registers) or `auto` (the
-    /// megakernel on CPU adapters such as lavapipe, the wavefront on GPUs). Same image either way.
+    /// How subpaths are dispatched: `wavefront` (a dispatch per stage and bounce, per-stage GPU
+    /// times), `megakernel` (one loop per invocation, the subpath in registers) or `auto` (path
+    /// tracing's megakernel on CPU adapters such as lavapipe for images of 64² pixels and up, the
+    /// wavefront otherwise). Same image either way.
     #[arg(long, value_enum, default_value_t = Kernel::Auto)]
     pub kernel: Kernel,
     /// Vertex merging's initial radius in scene units (vcm, ppm) [default: 0.003 × the radius

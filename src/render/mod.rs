@@ -125,12 +125,13 @@ pub fn strategy_of(k: u32, depth: u32) -> Strategy {
 /// How path tracing's bounces are dispatched.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Kernel {
-    /// The megakernel on CPU adapters (lavapipe), the wavefront on GPUs.
+    /// Path tracing's megakernel on CPU adapters (lavapipe) for images of 64² pixels and up,
+    /// else the wavefront (where each measured faster).
     Auto,
     /// One dispatch per stage and bounce (generate, intersect, shade, advance, shadow), the state
     /// in storage between them: what a GPU wants, and per-stage GPU times.
     Wavefront,
-    /// One loop per invocation over its paths' bounces, the path in registers (path tracing only).
+    /// One loop per invocation over its subpaths' bounces, the subpath in registers.
     Megakernel,
 }
 

@@ -35,12 +35,21 @@ pub const CACHE_GROUP: u32 = 4096;
 /// long under Russian roulette, and every encoded bounce costs four dispatches even when empty.
 const BOUNCES_PER_CHECK: usize = 8;
 
-/// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
+/// Light subpaths' stages (light tracing, and the first pass of BDPT, VCM, PPM): the megakernel,
+/// then the wavefront's generate, shade and connection stages.
+const LIGHT_SUBPATHS: [&str; 4] = ["megakernel_light", "generate_light", "shade_light", "connect"];
+
+/// The smallest image `Kernel::Auto` traces with the megakernel.
+const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
+
 /// Paths each megakernel invocation traces one after the other: enough that the spread of their
 /// summed lengths, which the SIMD group waits for, is small against the sum.
 const MEGAKERNEL_PATHS: u32 = 32;
 
+/// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
 fn stage_list(integrator: Integrator, megakernel: bool) -> Vec<(&'static str, bool)> {
+    // With megakernels: each subpath pass is one stage.
+    const BDPT_MEGAKERNEL: [(&str, bool); 4] = [("megakernel_light", false), ("cache_light_vertices", false), ("megakernel_camera", false), ("splat", false)];
     const BDPT: [(&str, bool); 9] = [
         ("generate_light", true),
         ("intersect", false),
@@ -60,6 +69,8 @@ fn stage_list(integrator: Integrator, megakernel: bool) -> Vec<(&'static str, bo
         Integrator::Pt => vec![("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
         Integrator::Lt if megakernel => vec![("megakernel_light", false), ("splat", false)],
         Integrator::Lt => vec![("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
+        Integrator::Bdpt if megakernel => BDPT_MEGAKERNEL.to_vec(),
+        Integrator::Vcm | Integrator::Ppm if megakernel => [&BDPT_MEGAKERNEL[..2], &GRID[..], &BDPT_MEGAKERNEL[2..]].concat(),
         Integrator::Bdpt => BDPT.to_vec(),
         Integrator::Vcm | Integrator::Ppm => [&BDPT[..6], &GRID[..], &BDPT[6..]].concat(),
     }
@@ -77,8 +88,7 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pub scene: SceneGpu,
     pub settings: RenderSettings,
-    /// Path or light tracing runs as a megakernel (the settings' `Kernel`, resolved for this
-    /// adapter).
+    /// Subpaths are traced by megakernels (the settings' `Kernel`, resolved for this adapter).
     pub megakernel: bool,
     pub camera: Camera,
     pub batch_size: u32,
@@ -141,13 +151,14 @@ impl Renderer {
         }
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
-        let has_megakernel = matches!(integrator, Integrator::Pt | Integrator::Lt);
         let megakernel = match settings.kernel {
-            Kernel::Auto => has_megakernel && gpu.info.device_type == wgpu::DeviceType::Cpu,
+            // Where it measured faster (docs/performance.md, session 9): path tracing on a CPU
+            // adapter, images of 64² pixels and up. Below that a batch is many passes of few
+            // pixels and the wavefront was faster (1.3–2.2× at 24×18); light tracing and BDPT's
+            // megakernels won on the Cornell boxes and lost on the mirror caustic (point light,
+            // glass, metal: LT 1.3×, BDPT 4–7× slower).
+            Kernel::Auto => gpu.info.device_type == wgpu::DeviceType::Cpu && integrator == Integrator::Pt && pixels >= MEGAKERNEL_MIN_PIXELS,
             Kernel::Wavefront => false,
-            Kernel::Megakernel if !has_megakernel => {
-                bail!("--kernel megakernel is for path and light tracing (--integrator pt or lt); {integrator} runs as a wavefront")
-            }
             Kernel::Megakernel => true,
         };
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
@@ -297,7 +308,7 @@ impl Renderer {
         overrides.push(("VERTEX_CONNECTION", if integrator == Integrator::Ppm { 0.0 } else { 1.0 }));
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
-        overrides.push(("INLINE_CONNECTIONS", if megakernel && integrator == Integrator::Lt { 1.0 } else { 0.0 }));
+        overrides.push(("INLINE_CONNECTIONS", if megakernel && bidirectional { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
             let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
@@ -307,7 +318,7 @@ impl Renderer {
             mods.extend(&feature_modules);
             mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
-                mods.extend(["mis", "splat", "connection", "light_path", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
+                mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
             } else {
                 mods.push("path");
             }
@@ -482,22 +493,13 @@ impl Renderer {
     fn encode_batch(&mut self, enc: &mut wgpu::CommandEncoder, pending: &mut Vec<(u32, BatchParams)>, params_offset: u32, size: u32) {
         let groups = size.div_ceil(WORKGROUP);
         match self.settings.integrator {
-            Integrator::Pt if self.megakernel => {
-                let invocations = size.div_ceil(MEGAKERNEL_PATHS);
-                self.stage(enc, "megakernel", 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
-                self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
-            }
             Integrator::Pt => {
-                self.subpaths(enc, pending, params_offset, groups, "generate", "shade", "shadow");
+                self.subpaths(enc, pending, params_offset, size, ["megakernel", "generate", "shade", "shadow"]);
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
             }
-            Integrator::Lt if self.megakernel => {
-                let invocations = size.div_ceil(MEGAKERNEL_PATHS);
-                self.stage(enc, "megakernel_light", 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
-            }
-            Integrator::Lt => self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect"),
+            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, LIGHT_SUBPATHS),
             Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => {
-                self.subpaths(enc, pending, params_offset, groups, "generate_light", "shade_light", "connect");
+                self.subpaths(enc, pending, params_offset, size, LIGHT_SUBPATHS);
                 if self.pipelines.contains_key("cache_light_vertices") {
                     self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
                 }
@@ -507,27 +509,30 @@ impl Renderer {
                     self.stage(enc, "grid_scatter", 0, params_offset, Dispatch::Direct(groups));
                     self.stage(enc, "grid_sort", 0, params_offset, Dispatch::Direct(self.globals.merge_cells.div_ceil(WORKGROUP)));
                 }
-                self.subpaths(enc, pending, params_offset, groups, "generate_camera", "shade_camera", "connect");
+                self.subpaths(enc, pending, params_offset, size, ["megakernel_camera", "generate_camera", "shade_camera", "connect"]);
             }
         }
     }
 
-    /// One subpath per slot, traced bounce by bounce: generate, then (intersect, shade, advance,
-    /// trace the shade's shadow/connection rays) until the depth bound. Past BOUNCES_PER_CHECK
-    /// bounces the work so far is submitted and the host reads the ray queue's length: once no
-    /// path is alive, the remaining (empty) bounces are not encoded at all.
-    #[allow(clippy::too_many_arguments)]
+    /// One subpath per slot of the batch's `size`: with megakernels the `megakernel` stage traces
+    /// them all; else they are traced bounce by bounce: generate, then (intersect, shade,
+    /// advance, trace the shade's shadow/connection rays) until the depth bound. Past
+    /// BOUNCES_PER_CHECK bounces the work so far is submitted and the host reads the ray queue's
+    /// length: once no path is alive, the remaining (empty) bounces are not encoded at all.
     fn subpaths(
         &mut self,
         enc: &mut wgpu::CommandEncoder,
         pending: &mut Vec<(u32, BatchParams)>,
         params_offset: u32,
-        groups: u32,
-        generate: &'static str,
-        shade: &'static str,
-        shadow: &'static str,
+        size: u32,
+        [megakernel, generate, shade, shadow]: [&'static str; 4],
     ) {
-        self.stage(enc, generate, 0, params_offset, Dispatch::Direct(groups));
+        if self.megakernel {
+            let invocations = size.div_ceil(MEGAKERNEL_PATHS);
+            self.stage(enc, megakernel, 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
+            return;
+        }
+        self.stage(enc, generate, 0, params_offset, Dispatch::Direct(size.div_ceil(WORKGROUP)));
         for bounce in 0..=self.settings.max_depth as usize {
             if bounce > 0 && bounce % BOUNCES_PER_CHECK == 0 {
                 let done = std::mem::replace(enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
