@@ -1,30 +1,14 @@
-// megakernel_light (light tracing, the default on CPU adapters): generate_light, intersect,
-// shade_light and connect in one loop per invocation, as path tracing's `megakernel` does: the
-// subpath stays in registers and each camera connection is traced and splatted where it is
-// made (INLINE_CONNECTIONS). Same arithmetic as the wavefront (light_path.wgsl); the splats are
-// integer sums, so the image is the same bits (tests/megakernel.rs).
+// megakernel_light (light tracing, and the light subpaths of BDPT, VCM and PPM): generate_light,
+// intersect, shade_light and connect in one loop per invocation (subpaths.wgsl), as path
+// tracing's `megakernel` does: the subpath stays in registers and each camera connection is
+// traced and splatted where it is made (INLINE_CONNECTIONS). Same arithmetic as the wavefront
+// (light_path.wgsl); the splats are integer sums, so the image is the same bits
+// (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
 fn megakernel_light(
     @builtin(global_invocation_id) gid: vec3u,
     @builtin(num_workgroups) groups: vec3u,
     @builtin(local_invocation_index) lane: u32,
 ) {
-    inline_lane = lane;
-    let stride = groups.x * WORKGROUP;
-    var p = gid.x;
-    var rays = 0u;
-    if p < batch.batch_size {
-        var path = start_light_path(p);
-        loop {
-            let hit = trace(path.origin, path.dir, F32_MAX, false, lane);
-            rays += 1u;
-            if !light_vertex(&path, p, hit) {
-                if !next_slot(&p, stride) {
-                    break;
-                }
-                path = start_light_path(p);
-            }
-        }
-    }
-    count_rays(rays, inline_connections);
+    trace_subpaths(false, gid, groups, lane);
 }

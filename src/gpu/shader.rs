@@ -44,6 +44,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "connection",
     "light_path",
     "camera_path",
+    "subpaths",
     "scan",
     "merging",
     "merging_none",

@@ -318,7 +318,7 @@ impl Renderer {
             mods.extend(&feature_modules);
             mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
-                mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
+                mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
             } else {
                 mods.push("path");
             }
