@@ -30,9 +30,10 @@ fn rust_structs_match_naga_layout() {
 /// Every stage, composed for either normals variant, is valid WGSL that naga accepts.
 #[test]
 fn every_stage_validates() {
-    let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate"];
+    let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate", "megakernel"];
     let bidir = [
         "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "splat",
+        "megakernel_light", "megakernel_camera",
     ];
     for (normals, environment, textures, normal_map, alpha, merging) in [
         ("normals", "environment", "textures", "normal_map", "alpha", "merging"),
@@ -49,7 +50,9 @@ fn every_stage_validates() {
                     continue; // the merge grid's stages exist only with merging
                 }
                 if bindings == "bindings_bdpt" {
-                    mods.extend(["mis", "splat", "connection", "scan", merging]);
+                    mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", merging]);
+                } else {
+                    mods.push("path");
                 }
                 mods.push(&path);
                 let src = shader::compose(&mods);
