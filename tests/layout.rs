@@ -94,6 +94,7 @@ fn shared_constants_match() {
         }
     };
     assert_eq!(value("STACK_SIZE"), duality::bvh::wide::STACK_SIZE as u64);
+    assert_eq!(value("STACK_REGS"), duality::bvh::wide::STACK_REGS as u64);
     assert_eq!(value("EMPTY_SLOT"), duality::bvh::wide::EMPTY_SLOT as u64);
     assert_eq!(value("WORKGROUP"), layout::WORKGROUP as u64);
     assert_eq!(value("CACHE_GROUP"), duality::render::CACHE_GROUP as u64);

@@ -135,16 +135,6 @@ pub enum Kernel {
     Megakernel,
 }
 
-impl fmt::Display for Kernel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Kernel::Auto => "auto",
-            Kernel::Wavefront => "wavefront",
-            Kernel::Megakernel => "megakernel",
-        })
-    }
-}
-
 /// How BDPT's camera vertices find light vertices to connect to (s ≥ 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Connections {
