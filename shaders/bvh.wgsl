@@ -33,6 +33,7 @@ fn permute3(v: vec3f, kz: u32) -> vec3f {
 // triangle (pbrt-v4 recomputes it per triangle; the arithmetic is the same, so are the results).
 struct RayPre {
     o: vec3f,
+    d: vec3f,
     // sx, sy, sz of the shear (Woop et al. 2013, eq. 5).
     s: vec3f,
     // The axis along which the ray's direction is largest.
@@ -53,7 +54,7 @@ fn ray_pre(o: vec3f, d_in: vec3f) -> RayPre {
     if d.z != 0.0 {
         s = vec3f(-d.x / d.z, -d.y / d.z, 1.0 / d.z);
     }
-    return RayPre(o, s, kz);
+    return RayPre(o, d_in, s, kz);
 }
 
 // Returns (t, b1, b2) with t > 0, or t < 0 for a miss.
@@ -132,7 +133,6 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
     }
     let r = ray_pre(o, d);
     let inv_d = safe_inverse(d);
-    let widen = 1.0 + 2.0 * gamma(3.0);
     // Stack: top0.x is the top; sp entries in all, those past STACK_REGS spilled below.
     var top0 = vec4u(0u);
     var top1 = vec4u(0u);
@@ -144,80 +144,157 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
         if sp == 0u {
             break;
         }
-        let n = load_node(top0.x);
-        var refill = 0u;
-        if STACK_SPILL && sp > STACK_REGS {
-            refill = stack_spill[spill + sp - STACK_REGS - 1u];
-        }
-        top0 = vec4u(top0.yzw, top1.x);
-        top1 = vec4u(top1.yzw, refill);
-        sp -= 1u;
         if COUNT_TRAVERSAL {
             visits += 1u;
         }
-        let tx0 = (n.lo_x - o.x) * inv_d.x;
-        let tx1 = (n.hi_x - o.x) * inv_d.x;
-        let ty0 = (n.lo_y - o.y) * inv_d.y;
-        let ty1 = (n.hi_y - o.y) * inv_d.y;
-        let tz0 = (n.lo_z - o.z) * inv_d.z;
-        let tz1 = (n.hi_z - o.z) * inv_d.z;
-        let enter = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4f(0.0)));
-        let exit = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1)) * widen;
-        let hit = enter <= min(exit, vec4f(best.t)) & (n.count != vec4u(EMPTY_SLOT));
-        // Leaves first: a closer hit shrinks best.t before any subtree is pushed. The triangles
-        // of all hit leaf children form one run per invocation (j → child k by the prefix sums
-        // of their counts), so invocations that run in lockstep (a SIMD group on a CPU adapter,
-        // a warp on a GPU) test their own leaves together instead of one child slot at a time.
-        let c = select(vec4u(0u), n.count, hit & (n.count != vec4u(0u)));
-        let p1 = c.x;
-        let p2 = p1 + c.y;
-        let p3 = p2 + c.z;
-        let run = p3 + c.w;
-        var found = false;
-        for (var j = 0u; j < run; j++) {
-            let in1 = j >= p1;
-            let in2 = j >= p2;
-            let in3 = j >= p3;
-            let start = select(select(select(0u, p1, in1), p2, in2), p3, in3);
-            let first = select(select(select(n.child.x, n.child.y, in1), n.child.z, in2), n.child.w, in3);
-            let i = first + j - start;
-            if COUNT_TRAVERSAL {
-                tests += 1u;
-            }
-            let h = intersect_triangle(r, best.t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
-            if h.x > 0.0 && alpha_present(i, h.y, h.z, o, d) {
-                best = Hit(h.x, i, h.y, h.z);
-                found = true;
-                if any_hit {
-                    break;
-                }
-            }
-        }
-        if any_hit && found {
+        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &tests) {
             break;
         }
-        // Interior children still in reach, sorted far to near by a sorting network (no
-        // per-invocation indexing), pushed farthest first so the nearest is popped next.
-        let inner = hit & (n.count == vec4u(0u)) & (enter <= vec4f(best.t));
-        if any(inner) {
-            let dist = select(vec4f(-1.0), enter, inner);
-            var d0 = dist.x; var c0 = n.child.x;
-            var d1 = dist.y; var c1 = n.child.y;
-            var d2 = dist.z; var c2 = n.child.z;
-            var d3 = dist.w; var c3 = n.child.w;
-            sort_pair(&d0, &c0, &d1, &c1);
-            sort_pair(&d2, &c2, &d3, &c3);
-            sort_pair(&d0, &c0, &d2, &c2);
-            sort_pair(&d1, &c1, &d3, &c3);
-            sort_pair(&d1, &c1, &d2, &c2);
-            push_node(&top0, &top1, &sp, c0, d0 >= 0.0, spill);
-            push_node(&top0, &top1, &sp, c1, d1 >= 0.0, spill);
-            push_node(&top0, &top1, &sp, c2, d2 >= 0.0, spill);
-            push_node(&top0, &top1, &sp, c3, d3 >= 0.0, spill);
+    }
+    count_traversal(1u, visits, tests);
+    return best;
+}
+
+// What `trace_pair` finds: the closest hit of its first ray, whether its second is occluded.
+struct HitPair {
+    hit: Hit,
+    occluded: bool,
+}
+
+// `trace` of two rays one after the other in one loop: ray 0 for its closest hit in
+// (0, t0), then ray 1 (a shadow ray) for any hit in (0, t1); a ray with t ≤ 0 is not traced.
+// A SIMD group (a CPU adapter's lanes, a GPU's warp) runs a loop until its last invocation is
+// done: in one loop an invocation whose first ray ended early starts its second while the
+// others finish, instead of idling through two loops of max-over-lanes passes each.
+fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane: u32) -> HitPair {
+    var closest = Hit(t0, MISS, 0.0, 0.0);
+    if globals.tri_count == 0u {
+        return HitPair(closest, false);
+    }
+    let r1 = ray_pre(o1, d1);
+    let inv_d1 = safe_inverse(d1);
+    var r = ray_pre(o0, d0);
+    var inv_d = safe_inverse(d0);
+    var best = closest;
+    var any_hit = false;
+    var second = t1 > 0.0;
+    var top0 = vec4u(0u);
+    var top1 = vec4u(0u);
+    let spill = lane * (STACK_SIZE - STACK_REGS);
+    var sp = select(0u, 1u, t0 > 0.0);
+    var rays = sp;
+    var visits = 0u;
+    var tests = 0u;
+    loop {
+        if sp == 0u {
+            if !second {
+                break;
+            }
+            // Ray 0 is done (or absent): its hit is kept, ray 1 starts at the root.
+            closest = best;
+            best = Hit(t1, MISS, 0.0, 0.0);
+            r = r1;
+            inv_d = inv_d1;
+            any_hit = true;
+            second = false;
+            top0 = vec4u(0u);
+            top1 = vec4u(0u);
+            sp = 1u;
+            rays += 1u;
+        }
+        if COUNT_TRAVERSAL {
+            visits += 1u;
+        }
+        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &tests) {
+            sp = 0u;
         }
     }
-    count_traversal(visits, tests);
-    return best;
+    count_traversal(rays, visits, tests);
+    if any_hit {
+        return HitPair(closest, best.tri != MISS);
+    }
+    return HitPair(best, false);
+}
+
+// One step of a traversal: pops the top node, tests the triangles of its leaf children against
+// *best (the closest so far, or the first found when any_hit) and pushes its interior children
+// still in reach. True when an any-hit ray found its hit (the traversal is then done).
+fn visit_node(
+    r: RayPre, inv_d: vec3f, any_hit: bool, best: ptr<function, Hit>,
+    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, spill: u32,
+    tests: ptr<function, u32>,
+) -> bool {
+    let o = r.o;
+    let n = load_node((*top0).x);
+    var refill = 0u;
+    if STACK_SPILL && *sp > STACK_REGS {
+        refill = stack_spill[spill + *sp - STACK_REGS - 1u];
+    }
+    *top0 = vec4u((*top0).yzw, (*top1).x);
+    *top1 = vec4u((*top1).yzw, refill);
+    *sp -= 1u;
+    let widen = 1.0 + 2.0 * gamma(3.0);
+    let tx0 = (n.lo_x - o.x) * inv_d.x;
+    let tx1 = (n.hi_x - o.x) * inv_d.x;
+    let ty0 = (n.lo_y - o.y) * inv_d.y;
+    let ty1 = (n.hi_y - o.y) * inv_d.y;
+    let tz0 = (n.lo_z - o.z) * inv_d.z;
+    let tz1 = (n.hi_z - o.z) * inv_d.z;
+    let enter = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4f(0.0)));
+    let exit = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1)) * widen;
+    let hit = enter <= min(exit, vec4f((*best).t)) & (n.count != vec4u(EMPTY_SLOT));
+    // Leaves first: a closer hit shrinks best.t before any subtree is pushed. The triangles
+    // of all hit leaf children form one run per invocation (j → child k by the prefix sums
+    // of their counts), so invocations that run in lockstep (a SIMD group on a CPU adapter,
+    // a warp on a GPU) test their own leaves together instead of one child slot at a time.
+    let c = select(vec4u(0u), n.count, hit & (n.count != vec4u(0u)));
+    let p1 = c.x;
+    let p2 = p1 + c.y;
+    let p3 = p2 + c.z;
+    let run = p3 + c.w;
+    var found = false;
+    for (var j = 0u; j < run; j++) {
+        let in1 = j >= p1;
+        let in2 = j >= p2;
+        let in3 = j >= p3;
+        let start = select(select(select(0u, p1, in1), p2, in2), p3, in3);
+        let first = select(select(select(n.child.x, n.child.y, in1), n.child.z, in2), n.child.w, in3);
+        let i = first + j - start;
+        if COUNT_TRAVERSAL {
+            *tests += 1u;
+        }
+        let h = intersect_triangle(r, (*best).t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
+        if h.x > 0.0 && alpha_present(i, h.y, h.z, o, r.d) {
+            *best = Hit(h.x, i, h.y, h.z);
+            found = true;
+            if any_hit {
+                break;
+            }
+        }
+    }
+    if any_hit && found {
+        return true;
+    }
+    // Interior children still in reach, sorted far to near by a sorting network (no
+    // per-invocation indexing), pushed farthest first so the nearest is popped next.
+    let inner = hit & (n.count == vec4u(0u)) & (enter <= vec4f((*best).t));
+    if any(inner) {
+        let dist = select(vec4f(-1.0), enter, inner);
+        var d0 = dist.x; var c0 = n.child.x;
+        var d1 = dist.y; var c1 = n.child.y;
+        var d2 = dist.z; var c2 = n.child.z;
+        var d3 = dist.w; var c3 = n.child.w;
+        sort_pair(&d0, &c0, &d1, &c1);
+        sort_pair(&d2, &c2, &d3, &c3);
+        sort_pair(&d0, &c0, &d2, &c2);
+        sort_pair(&d1, &c1, &d3, &c3);
+        sort_pair(&d1, &c1, &d2, &c2);
+        push_node(top0, top1, sp, c0, d0 >= 0.0, spill);
+        push_node(top0, top1, sp, c1, d1 >= 0.0, spill);
+        push_node(top0, top1, sp, c2, d2 >= 0.0, spill);
+        push_node(top0, top1, sp, c3, d3 >= 0.0, spill);
+    }
+    return false;
 }
 
 // Compare-exchange: the larger distance first.

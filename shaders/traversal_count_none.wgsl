@@ -1,2 +1,2 @@
 // Kernels without the wavefront's stats counters count nothing.
-fn count_traversal(visits: u32, tests: u32) {}
+fn count_traversal(rays: u32, visits: u32, tests: u32) {}

@@ -5,8 +5,9 @@
 // hit and shadow-ray state per bounce through storage; here a finished path stores 4 words for
 // `accumulate`. Each invocation traces the batch's slots p, p + N, p + 2N, … (N invocations in
 // all), starting the next as soon as one ends (path regeneration, Novák et al. 2010), so the
-// lanes of a SIMD group stay busy. The arithmetic is the wavefront's (path.wgsl), so is the
-// image, bit for bit (tests/megakernel.rs).
+// lanes of a SIMD group stay busy. Each shadow ray is traced in one loop with the next
+// extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so is the image,
+// bit for bit (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
 fn megakernel(
     @builtin(global_invocation_id) gid: vec3u,
@@ -19,25 +20,48 @@ fn megakernel(
     var shadow_traced = 0u;
     if p < batch.batch_size {
         var path = start_path(p);
+        // The shadow ray of the last shade, traced with the next extension ray (`trace_pair`).
+        // A path that ended with one still to trace waits in `done` for it while the
+        // invocation's next path starts.
+        var shadow = no_shadow_ray();
+        var done = false;
+        var done_p = 0u;
+        var done_pixel = 0u;
+        var done_radiance = vec3f(0.0);
+        var live = true;
         loop {
-            let hit = trace(path.origin, path.dir, F32_MAX, false, lane);
-            rays += 1u;
-            var shadow = no_shadow_ray();
-            let alive = shade_path(&path, p, hit, &shadow);
+            let pair = trace_pair(path.origin, path.dir, select(0.0, F32_MAX, live), shadow.origin, shadow.dir, shadow.t_max, lane);
             if shadow.t_max > 0.0 {
                 shadow_traced += 1u;
-                if trace(shadow.origin, shadow.dir, shadow.t_max, true, lane).tri == MISS {
-                    path.radiance += shadow.contrib;
+                if !pair.occluded {
+                    if done {
+                        done_radiance += shadow.contrib;
+                    } else {
+                        path.radiance += shadow.contrib;
+                    }
                 }
             }
-            if !alive {
+            if done {
                 // What accumulate reads.
-                paths[p].pixel = path.pixel;
-                paths[p].radiance = path.radiance;
-                if !next_slot(&p, stride) {
-                    break;
+                paths[done_p].pixel = done_pixel;
+                paths[done_p].radiance = done_radiance;
+                done = false;
+            }
+            if !live {
+                break;
+            }
+            rays += 1u;
+            shadow = no_shadow_ray();
+            if !shade_path(&path, p, pair.hit, &shadow) {
+                done = true;
+                done_p = p;
+                done_pixel = path.pixel;
+                done_radiance = path.radiance;
+                if next_slot(&p, stride) {
+                    path = start_path(p);
+                } else {
+                    live = false;
                 }
-                path = start_path(p);
             }
         }
     }
