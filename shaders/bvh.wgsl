@@ -253,23 +253,34 @@ fn visit_node(
     let p3 = p2 + c.z;
     let run = p3 + c.w;
     var found = false;
-    for (var j = 0u; j < run; j++) {
-        let in1 = j >= p1;
-        let in2 = j >= p2;
-        let in3 = j >= p3;
-        let start = select(select(select(0u, p1, in1), p2, in2), p3, in3);
-        let first = select(select(select(n.child.x, n.child.y, in1), n.child.z, in2), n.child.w, in3);
-        let i = first + j - start;
-        if COUNT_TRAVERSAL {
-            *tests += 1u;
-        }
-        let h = intersect_triangle(r, (*best).t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
-        if h.x > 0.0 && alpha_present(i, h.y, h.z, o, r.d) {
-            *best = Hit(h.x, i, h.y, h.z);
-            found = true;
-            if any_hit {
-                break;
+    // The exit test at the bottom: a CPU adapter runs a loop's body under a mask until no lane
+    // is left, so a test at the top costs one more pass of the whole triangle test after the
+    // last lane's last triangle (max(run) + 1 passes instead of max(run, 1); ~8 % of PT's time
+    // on the Cornell box, docs/performance.md).
+    var j = 0u;
+    loop {
+        if j < run {
+            let in1 = j >= p1;
+            let in2 = j >= p2;
+            let in3 = j >= p3;
+            let start = select(select(select(0u, p1, in1), p2, in2), p3, in3);
+            let first = select(select(select(n.child.x, n.child.y, in1), n.child.z, in2), n.child.w, in3);
+            let i = first + j - start;
+            if COUNT_TRAVERSAL {
+                *tests += 1u;
             }
+            let h = intersect_triangle(r, (*best).t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
+            if h.x > 0.0 && alpha_present(i, h.y, h.z, o, r.d) {
+                *best = Hit(h.x, i, h.y, h.z);
+                found = true;
+                if any_hit {
+                    break;
+                }
+            }
+        }
+        j += 1u;
+        if j >= run {
+            break;
         }
     }
     if any_hit && found {
