@@ -144,10 +144,7 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
         if sp == 0u {
             break;
         }
-        if COUNT_TRAVERSAL {
-            visits += 1u;
-        }
-        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &tests) {
+        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &visits, &tests) {
             break;
         }
     }
@@ -202,10 +199,7 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
             sp = 1u;
             rays += 1u;
         }
-        if COUNT_TRAVERSAL {
-            visits += 1u;
-        }
-        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &tests) {
+        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &visits, &tests) {
             sp = 0u;
         }
     }
@@ -218,12 +212,16 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
 
 // One step of a traversal: pops the top node, tests the triangles of its leaf children against
 // *best (the closest so far, or the first found when any_hit) and pushes its interior children
-// still in reach. True when an any-hit ray found its hit (the traversal is then done).
+// still in reach, counting the visit and the tests (COUNT_TRAVERSAL). True when an any-hit ray
+// found its hit (the traversal is then done).
 fn visit_node(
     r: RayPre, inv_d: vec3f, any_hit: bool, best: ptr<function, Hit>,
     top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, spill: u32,
-    tests: ptr<function, u32>,
+    visits: ptr<function, u32>, tests: ptr<function, u32>,
 ) -> bool {
+    if COUNT_TRAVERSAL {
+        *visits += 1u;
+    }
     let o = r.o;
     let n = load_node((*top0).x);
     var refill = 0u;
