@@ -96,14 +96,14 @@ fn intersect_triangle(r: RayPre, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) ->
     let inv_det = 1.0 / det;
     let t = t_scaled * inv_det;
     // t must exceed its own rounding error bound: never a hit behind the origin.
-    let max_zt = max3(abs(vec3f(p0t.z, p1t.z, p2t.z)));
+    let max_zt = max3_sel(abs(vec3f(p0t.z, p1t.z, p2t.z)));
     let delta_z = gamma(3.0) * max_zt;
-    let max_xt = max3(abs(vec3f(p0t.x, p1t.x, p2t.x)));
-    let max_yt = max3(abs(vec3f(p0t.y, p1t.y, p2t.y)));
+    let max_xt = max3_sel(abs(vec3f(p0t.x, p1t.x, p2t.x)));
+    let max_yt = max3_sel(abs(vec3f(p0t.y, p1t.y, p2t.y)));
     let delta_x = gamma(5.0) * (max_xt + max_zt);
     let delta_y = gamma(5.0) * (max_yt + max_zt);
     let delta_e = 2.0 * (gamma(2.0) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-    let max_e = max3(abs(vec3f(e0, e1, e2)));
+    let max_e = max3_sel(abs(vec3f(e0, e1, e2)));
     let delta_t = 3.0 * (gamma(3.0) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * abs(inv_det);
     if t <= delta_t {
         return miss;
@@ -238,9 +238,19 @@ fn visit_node(
     let ty1 = (n.hi_y - o.y) * inv_d.y;
     let tz0 = (n.lo_z - o.z) * inv_d.z;
     let tz1 = (n.hi_z - o.z) * inv_d.z;
-    let enter = max(max(min(tx0, tx1), min(ty0, ty1)), max(min(tz0, tz1), vec4f(0.0)));
-    let exit = min(min(max(tx0, tx1), max(ty0, ty1)), max(tz0, tz1)) * widen;
-    let hit = enter <= min(exit, vec4f((*best).t)) & (n.count != vec4u(EMPTY_SLOT));
+    // No NaN reaches here (safe_inverse; built boxes are finite), so each slab's near and far
+    // planes are picked by the direction's sign instead of min and max of the two (pbrt's swap),
+    // and the remaining min and max are compare-and-select (math.wgsl `max_sel`).
+    let pos = inv_d >= vec3f(0.0);
+    let near_x = select(tx1, tx0, pos.x);
+    let far_x = select(tx0, tx1, pos.x);
+    let near_y = select(ty1, ty0, pos.y);
+    let far_y = select(ty0, ty1, pos.y);
+    let near_z = select(tz1, tz0, pos.z);
+    let far_z = select(tz0, tz1, pos.z);
+    let enter = max_sel(max_sel(near_x, near_y), max_sel(near_z, vec4f(0.0)));
+    let exit = min_sel(min_sel(far_x, far_y), far_z) * widen;
+    let hit = enter <= min_sel(exit, vec4f((*best).t)) & (n.count != vec4u(EMPTY_SLOT));
     // Leaves first: a closer hit shrinks best.t before any subtree is pushed. The triangles
     // of all hit leaf children form one run per invocation (j → child k by the prefix sums
     // of their counts), so invocations that run in lockstep (a SIMD group on a CPU adapter,

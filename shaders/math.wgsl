@@ -6,6 +6,23 @@ fn max3(v: vec3f) -> f32 {
     return max(v.x, max(v.y, v.z));
 }
 
+// min and max as compare-and-select, for operands that are never NaN. WGSL's min and max must
+// return the other operand for a NaN, which lavapipe's x86 code does in three instructions (max,
+// an unordered compare, a masked move); `a > b ? a : b` is x86's max itself, one instruction. In
+// the traversal's slab and triangle tests these cut about 6 % of PT's instructions (Cornell box).
+fn max_sel(a: vec4f, b: vec4f) -> vec4f {
+    return select(b, a, a > b);
+}
+
+fn min_sel(a: vec4f, b: vec4f) -> vec4f {
+    return select(b, a, a < b);
+}
+
+fn max3_sel(v: vec3f) -> f32 {
+    let m = select(v.y, v.x, v.x > v.y);
+    return select(v.z, m, m > v.z);
+}
+
 fn average(v: vec3f) -> f32 {
     return (v.x + v.y + v.z) / 3.0;
 }
