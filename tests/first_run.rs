@@ -1,6 +1,6 @@
 //! A newcomer's first commands: an empty WGPU_BACKEND counts as unset, a missing
-//! XDG_RUNTIME_DIR prints nothing alarming, and `converge --reference` takes the reference's
-//! resolution when none is given.
+//! XDG_RUNTIME_DIR prints nothing alarming, `converge --reference` takes the reference's
+//! resolution when none is given, and `bench --integrator X` measures X alone.
 
 use std::process::Command;
 
@@ -60,4 +60,20 @@ fn converge_takes_the_reference_resolution() {
         .unwrap();
     assert_eq!(r.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&r.stderr).contains("20×14"));
+}
+
+#[test]
+fn bench_integrator_measures_that_one() {
+    let integrators = |args: &[&str]| {
+        let r = duality().args(["bench", SCENE, "--width", "8", "--height", "8", "--spp", "1"]).args(args).output().unwrap();
+        assert!(r.status.success(), "bench {args:?}: {}", String::from_utf8_lossy(&r.stderr));
+        let out = String::from_utf8_lossy(&r.stdout).into_owned();
+        out.lines().filter_map(|l| l.strip_prefix("integrator").map(|v| v.trim().to_string())).collect::<Vec<_>>()
+    };
+    assert_eq!(integrators(&["--integrator", "lt"]), ["lt"]);
+    assert_eq!(integrators(&["--integrators", "bdpt,pt"]), ["bdpt", "pt"]);
+    assert_eq!(integrators(&[]), ["pt", "lt", "bdpt"]);
+    // Both at once is ambiguous: refused.
+    let r = duality().args(["bench", SCENE, "--integrator", "lt", "--integrators", "pt"]).output().unwrap();
+    assert_eq!(r.status.code(), Some(2), "--integrator with --integrators: {}", String::from_utf8_lossy(&r.stderr));
 }

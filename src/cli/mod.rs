@@ -9,7 +9,7 @@ use crate::gpu::Gpu;
 use crate::render::{Connections, Integrator, Kernel, MisHeuristic, RenderSettings, Renderer, StageTimes};
 use crate::scene::{load_gltf, Scene};
 use anyhow::{bail, Result};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -195,20 +195,25 @@ struct BenchArgs {
     /// Samples per pixel to time (after one warm-up sample).
     #[arg(long, default_value_t = 16)]
     spp: u32,
-    /// Integrators to measure, in turn (overrides --integrator).
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "pt,lt,bdpt")]
-    integrators: Vec<Integrator>,
+    /// Integrators to measure, in turn [default: --integrator's when given, else pt,lt,bdpt].
+    #[arg(long, value_enum, value_delimiter = ',', conflicts_with = "integrator")]
+    integrators: Option<Vec<Integrator>>,
 }
 
 pub fn run() -> Result<()> {
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // `bench --integrator X` measures X alone; without either option, all three.
+    let integrator_given = matches
+        .subcommand_matches("bench")
+        .is_some_and(|m| m.value_source("integrator") == Some(clap::parser::ValueSource::CommandLine));
     if cli.shader_checks {
         crate::gpu::context::force_shader_checks();
     }
     match cli.command {
         Command::Render(a) => render(a),
         Command::Info { scene } => info(&scene),
-        Command::Bench(a) => bench(a),
+        Command::Bench(a) => bench(a, integrator_given),
         Command::Reference(a) => accuracy::reference(a),
         Command::Merge(a) => shares::merge(a),
         Command::Converge(a) => accuracy::converge_cmd(a),
@@ -493,7 +498,7 @@ fn info(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn bench(a: BenchArgs) -> Result<()> {
+fn bench(a: BenchArgs, integrator_given: bool) -> Result<()> {
     if a.spp == 0 {
         bail!("--spp must be at least 1");
     }
@@ -502,7 +507,12 @@ fn bench(a: BenchArgs) -> Result<()> {
     let gpu = Gpu::new()?;
     println!("adapter        {}", gpu.describe());
     println!("scene          {} ({} triangles)", a.scene.display(), scene.triangles.len());
-    for &integrator in &a.integrators {
+    let integrators = match a.integrators {
+        Some(list) => list,
+        None if integrator_given => vec![base.integrator],
+        None => vec![Integrator::Pt, Integrator::Lt, Integrator::Bdpt],
+    };
+    for &integrator in &integrators {
         let settings = RenderSettings { integrator, ..base.clone() };
         let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
         let pixels = settings.width as f64 * settings.height as f64;
