@@ -95,7 +95,8 @@ fn intersect_triangle(r: RayPre, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) ->
     }
     let inv_det = 1.0 / det;
     let t = t_scaled * inv_det;
-    // t must exceed its own rounding error bound: never a hit behind the origin.
+    // t must exceed its own rounding error bound: never a hit behind the origin. (A finite t
+    // means finite edge functions and coordinates: no NaN for max3_sel.)
     let max_zt = max3_sel(abs(vec3f(p0t.z, p1t.z, p2t.z)));
     let delta_z = gamma(3.0) * max_zt;
     let max_xt = max3_sel(abs(vec3f(p0t.x, p1t.x, p2t.x)));

@@ -9,7 +9,8 @@ fn max3(v: vec3f) -> f32 {
 // min and max as compare-and-select, for operands that are never NaN. WGSL's min and max must
 // return the other operand for a NaN, which lavapipe's x86 code does in three instructions (max,
 // an unordered compare, a masked move); `a > b ? a : b` is x86's max itself, one instruction. In
-// the traversal's slab and triangle tests these cut about 6 % of PT's instructions (Cornell box).
+// the traversal's slab and triangle tests they cut 6–7 % of PT's instructions, not measurably
+// its time (docs/performance.md, session 11).
 fn max_sel(a: vec4f, b: vec4f) -> vec4f {
     return select(b, a, a > b);
 }
