@@ -15,9 +15,15 @@ const DATA_ROW_SHIFT: u32 = 12u;
 // Rows a layer (src/render/scene_gpu.rs `DataLayout`): the device's largest 2D texture height.
 override DATA_LAYER_SHIFT: u32 = 14u;
 
-fn data_texel(t: texture_storage_2d_array<rgba32uint, read>, i: u32) -> vec4u {
+// (x, y, layer) of texel i.
+fn data_coords(i: u32) -> vec3u {
     let row = i >> DATA_ROW_SHIFT;
-    return textureLoad(t, vec2u(i & ((1u << DATA_ROW_SHIFT) - 1u), row & ((1u << DATA_LAYER_SHIFT) - 1u)), row >> DATA_LAYER_SHIFT);
+    return vec3u(i & ((1u << DATA_ROW_SHIFT) - 1u), row & ((1u << DATA_LAYER_SHIFT) - 1u), row >> DATA_LAYER_SHIFT);
+}
+
+fn data_texel(t: texture_storage_2d_array<rgba32uint, read>, i: u32) -> vec4u {
+    let c = data_coords(i);
+    return textureLoad(t, c.xy, c.z);
 }
 
 // Word i of a data texture (four a texel), and the two-word record i.
@@ -45,20 +51,16 @@ fn tri_texel(tri: u32, k: u32) -> vec4f {
 // A node's eight texels lie in one row (a row holds 512 nodes): its row and layer are computed
 // once and shared by the eight loads (about 1 % fewer instructions in PT on lavapipe).
 fn load_node(i: u32) -> Bvh4Node {
-    let b = 8u * i;
-    let row = b >> DATA_ROW_SHIFT;
-    let x = b & ((1u << DATA_ROW_SHIFT) - 1u);
-    let y = row & ((1u << DATA_LAYER_SHIFT) - 1u);
-    let layer = row >> DATA_LAYER_SHIFT;
+    let c = data_coords(8u * i);
     return Bvh4Node(
-        bitcast<vec4f>(textureLoad(nodes, vec2u(x, y), layer)),
-        bitcast<vec4f>(textureLoad(nodes, vec2u(x + 1u, y), layer)),
-        bitcast<vec4f>(textureLoad(nodes, vec2u(x + 2u, y), layer)),
-        bitcast<vec4f>(textureLoad(nodes, vec2u(x + 3u, y), layer)),
-        bitcast<vec4f>(textureLoad(nodes, vec2u(x + 4u, y), layer)),
-        bitcast<vec4f>(textureLoad(nodes, vec2u(x + 5u, y), layer)),
-        textureLoad(nodes, vec2u(x + 6u, y), layer),
-        textureLoad(nodes, vec2u(x + 7u, y), layer),
+        bitcast<vec4f>(textureLoad(nodes, vec2u(c.x, c.y), c.z)),
+        bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 1u, c.y), c.z)),
+        bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 2u, c.y), c.z)),
+        bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 3u, c.y), c.z)),
+        bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 4u, c.y), c.z)),
+        bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 5u, c.y), c.z)),
+        textureLoad(nodes, vec2u(c.x + 6u, c.y), c.z),
+        textureLoad(nodes, vec2u(c.x + 7u, c.y), c.z),
     );
 }
 
