@@ -1,6 +1,6 @@
 //! A newcomer's first commands: an empty WGPU_BACKEND counts as unset, a missing
 //! XDG_RUNTIME_DIR prints nothing alarming, `converge --reference` takes the reference's
-//! resolution when none is given, and `bench --integrator X` measures X alone.
+//! resolution when none is given, and `bench` or `converge` with `--integrator X` runs X alone.
 
 use std::process::Command;
 
@@ -76,4 +76,18 @@ fn bench_integrator_measures_that_one() {
     // Both at once is ambiguous: refused.
     let r = duality().args(["bench", SCENE, "--integrator", "lt", "--integrators", "pt"]).output().unwrap();
     assert_eq!(r.status.code(), Some(2), "--integrator with --integrators: {}", String::from_utf8_lossy(&r.stderr));
+}
+
+#[test]
+fn converge_integrator_runs_that_one() {
+    let out = std::env::temp_dir().join(format!("duality-converge-one-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let r = duality()
+        .args(["converge", SCENE, "--integrator", "lt", "--width", "16", "--height", "16", "--seconds", "0.3", "--max-spp", "8", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let csv = std::fs::read_to_string(out.join("convergence.csv")).unwrap();
+    let series: std::collections::BTreeSet<&str> = csv.lines().skip(1).filter_map(|l| l.split(',').next()).collect();
+    assert_eq!(series.into_iter().collect::<Vec<_>>(), ["lt"]);
 }

@@ -101,8 +101,9 @@ pub struct ConvergeArgs {
     /// Reference EXR (from `duality reference`); without it, the two-half-buffer estimate.
     #[arg(long)]
     reference: Option<PathBuf>,
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "pt,lt,bdpt")]
-    integrators: Vec<Integrator>,
+    /// Integrators, one series each [default: --integrator's when given, else pt,lt,bdpt].
+    #[arg(long, value_enum, value_delimiter = ',', conflicts_with = "integrator")]
+    integrators: Option<Vec<Integrator>>,
     /// Time budget per series (GPU render time; error evaluation is not counted).
     #[arg(long, default_value_t = 10.0)]
     seconds: f64,
@@ -124,12 +125,12 @@ pub struct ConvergeArgs {
 }
 
 /// (label, settings) for each series to run.
-fn series_settings(a: &ConvergeArgs, base: &RenderSettings) -> Result<Vec<(String, RenderSettings)>> {
+fn series_settings(a: &ConvergeArgs, integrators: &[Integrator], base: &RenderSettings) -> Result<Vec<(String, RenderSettings)>> {
     let Some(sweep) = &a.sweep else {
-        return Ok(a.integrators.iter().map(|&i| (i.to_string(), RenderSettings { integrator: i, ..base.clone() })).collect());
+        return Ok(integrators.iter().map(|&i| (i.to_string(), RenderSettings { integrator: i, ..base.clone() })).collect());
     };
     let (knob, values) = sweep.split_once('=').with_context(|| format!("--sweep '{sweep}': expected KNOB=v1,v2,..."))?;
-    let integrator = a.integrators[0];
+    let integrator = integrators[0];
     let mut out = Vec::new();
     for v in values.split(',').map(str::trim) {
         let mut s = RenderSettings { integrator, ..base.clone() };
@@ -173,11 +174,12 @@ fn series_settings(a: &ConvergeArgs, base: &RenderSettings) -> Result<Vec<(Strin
     Ok(out)
 }
 
-pub fn converge_cmd(a: ConvergeArgs) -> Result<()> {
+pub fn converge_cmd(a: ConvergeArgs, integrator_given: bool) -> Result<()> {
     if !(a.seconds > 0.0 && a.seconds.is_finite()) {
         bail!("--seconds must be a positive number");
     }
-    if a.integrators.is_empty() {
+    let integrators = super::integrator_list(a.integrators.clone(), a.settings.integrator, integrator_given);
+    if integrators.is_empty() {
         bail!("--integrators: name at least one of pt, lt, bdpt");
     }
     let mut base = a.settings.settings()?;
@@ -200,7 +202,7 @@ pub fn converge_cmd(a: ConvergeArgs) -> Result<()> {
     std::fs::create_dir_all(&a.out).with_context(|| format!("{}: cannot create directory", a.out.display()))?;
     let budget = Budget { seconds: a.seconds, max_spp: a.max_spp };
     let mut all: Vec<(Series, RenderSettings)> = Vec::new();
-    for (label, s) in series_settings(&a, &base)? {
+    for (label, s) in series_settings(&a, &integrators, &base)? {
         eprintln!("converge: {label} for {:.1} s", a.seconds);
         let series = converge(&gpu, &scene, &s, reference.as_deref(), &budget, &label)?;
         all.push((series, s));

@@ -203,10 +203,11 @@ struct BenchArgs {
 pub fn run() -> Result<()> {
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
-    // `bench --integrator X` measures X alone; without either option, all three.
+    // `bench` and `converge` with `--integrator X` run X alone (`integrator_list`).
     let integrator_given = matches
-        .subcommand_matches("bench")
-        .is_some_and(|m| m.value_source("integrator") == Some(clap::parser::ValueSource::CommandLine));
+        .subcommand()
+        .filter(|(name, _)| matches!(*name, "bench" | "converge"))
+        .is_some_and(|(_, m)| m.value_source("integrator") == Some(clap::parser::ValueSource::CommandLine));
     if cli.shader_checks {
         crate::gpu::context::force_shader_checks();
     }
@@ -216,7 +217,7 @@ pub fn run() -> Result<()> {
         Command::Bench(a) => bench(a, integrator_given),
         Command::Reference(a) => accuracy::reference(a),
         Command::Merge(a) => shares::merge(a),
-        Command::Converge(a) => accuracy::converge_cmd(a),
+        Command::Converge(a) => accuracy::converge_cmd(a, integrator_given),
         Command::View(a) => crate::viewer::run(a),
     }
 }
@@ -498,6 +499,16 @@ fn info(path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The integrators a command runs in turn: `--integrators`, else `--integrator` when given, else
+/// all three.
+pub(crate) fn integrator_list(list: Option<Vec<Integrator>>, integrator: Integrator, given: bool) -> Vec<Integrator> {
+    match list {
+        Some(list) => list,
+        None if given => vec![integrator],
+        None => vec![Integrator::Pt, Integrator::Lt, Integrator::Bdpt],
+    }
+}
+
 fn bench(a: BenchArgs, integrator_given: bool) -> Result<()> {
     if a.spp == 0 {
         bail!("--spp must be at least 1");
@@ -507,12 +518,7 @@ fn bench(a: BenchArgs, integrator_given: bool) -> Result<()> {
     let gpu = Gpu::new()?;
     println!("adapter        {}", gpu.describe());
     println!("scene          {} ({} triangles)", a.scene.display(), scene.triangles.len());
-    let integrators = match a.integrators {
-        Some(list) => list,
-        None if integrator_given => vec![base.integrator],
-        None => vec![Integrator::Pt, Integrator::Lt, Integrator::Bdpt],
-    };
-    for &integrator in &integrators {
+    for integrator in integrator_list(a.integrators, base.integrator, integrator_given) {
         let settings = RenderSettings { integrator, ..base.clone() };
         let mut r = Renderer::new(&gpu, &scene, settings.clone())?;
         let pixels = settings.width as f64 * settings.height as f64;
