@@ -136,11 +136,12 @@ fn wide_bvh_is_a_faithful_collapse() {
         let tris = random_mesh(&mut rng, n);
         let bvh = bvh::build(&tris);
         let wide = bvh.wide();
-        assert!(wide.nodes.len() <= bvh.nodes.len(), "more wide nodes than binary ones");
+        assert!(wide.nodes.len() <= bvh.binary_nodes, "more wide nodes than binary ones");
         let mut seen = vec![0u32; n];
         // Depth-first walk with an explicit stack, pushing every interior child (the worst case).
         let mut stack = vec![0usize];
         let mut max_stack = 1usize;
+        let mut leaves = 0;
         while let Some(i) = stack.pop() {
             let node: &Bvh4Node = &wide.nodes[i];
             for k in 0..4 {
@@ -150,6 +151,7 @@ fn wide_bvh_is_a_faithful_collapse() {
                 let (lo, hi) = (Vec3::new(node.lo_x[k], node.lo_y[k], node.lo_z[k]), Vec3::new(node.hi_x[k], node.hi_y[k], node.hi_z[k]));
                 let inside = |p: Vec3| p.cmpge(lo).all() && p.cmple(hi).all();
                 if node.count[k] > 0 {
+                    leaves += 1;
                     for t in node.child[k]..node.child[k] + node.count[k] {
                         seen[t as usize] += 1;
                         assert!(bvh.triangles[t as usize].iter().all(|&p| inside(p)), "triangle {t} outside its leaf box");
@@ -167,6 +169,14 @@ fn wide_bvh_is_a_faithful_collapse() {
             max_stack = max_stack.max(stack.len());
         }
         assert!(seen.iter().all(|&c| c == 1), "a triangle is missing or repeated in the wide BVH ({n} triangles)");
+        // The binary tree the build reports on (and never stores) is a full binary tree over
+        // the wide tree's leaves; a lone leaf costs one triangle test per ray, anything else more.
+        assert_eq!(bvh.binary_nodes, 2 * leaves - 1, "{n} triangles: binary node count");
+        if n == 1 {
+            assert_eq!(bvh.sah_cost(), 1.0);
+        } else {
+            assert!(bvh.sah_cost() > 1.0, "{n} triangles: SAH cost {}", bvh.sah_cost());
+        }
         assert!(max_stack as u32 <= wide.stack_need.max(1), "{n} triangles: walk needed {max_stack} entries, bound says {}", wide.stack_need);
         assert!(wide.stack_need <= STACK_SIZE);
         assert!(wide.depth as usize <= bvh.depth(), "wide tree deeper than the binary one");
@@ -227,7 +237,7 @@ fn bvh_build_does_not_depend_on_threads() {
         let b = build_with(threads);
         let w = b.wide();
         // Floats compare as values: a parallel reduction may pick either of −0.0 and 0.0.
-        assert!(b.nodes == one.nodes, "binary nodes differ with {threads} threads");
+        assert_eq!((b.binary_nodes, b.depth(), b.sah_cost()), (one.binary_nodes, one.depth(), one.sah_cost()), "binary tree differs with {threads} threads");
         assert_eq!(b.order, one.order, "triangle order differs with {threads} threads");
         assert!(w.nodes == one_wide.nodes, "wide nodes differ with {threads} threads");
         assert_eq!((w.stack_need, w.depth), (one_wide.stack_need, one_wide.depth));

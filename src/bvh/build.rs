@@ -1,22 +1,21 @@
 //! Binned SAH build (Wald 2007): 16 bins per axis, all three axes binned in one pass, and a full
-//! sweep along one axis for nodes of ≤ 32; large nodes binned in parallel chunks and subtrees
-//! built in parallel with rayon.
+//! sweep along one axis for nodes of ≤ 32; large nodes binned in parallel chunks and split as
+//! rayon tasks. The binary tree is not stored: `wide` assembles the GPU's 4-wide tree from the
+//! splits as they are made.
 //! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
 //! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp
 //! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
 //! centroid bounds), splits of nodes of ≥ 1024 chosen from a sample, pairs split without bins,
-//! subtrees below the parallel threshold built in a per-thread scratch and kept in one arena,
-//! the large buffers on huge pages (`memory`), and the references' and the arena's pages reused
-//! for the flattened nodes and the 4-wide tree: fresh memory costs as much as arithmetic.
+//! small subtrees split into a per-thread scratch of compact nodes and collapsed from there
+//! while in cache, the large buffers on huge pages (`memory`), and the references' and the
+//! arena's pages reused for the wide tree and the reordered triangles: fresh memory costs as
+//! much as arithmetic.
 
 use super::memory::{recycle, vec_huge};
-use super::wide::{self, Bvh4Node};
-use super::{Bvh, BvhNode, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
+use super::wide;
+use super::{Bvh, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
 use glam::{Vec3, Vec4};
 use rayon::prelude::*;
-use std::cell::RefCell;
-use std::mem::MaybeUninit;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 const BINS: usize = 16;
@@ -24,8 +23,9 @@ const BINS: usize = 16;
 /// are small, and clearing and sweeping 3 × 16 bins, not the primitives, dominated their build.
 const SWEEP_MAX: usize = 32;
 const MAX_LEAF: usize = 8;
-/// Subtrees at least this large are built as two rayon tasks; smaller ones in one flat array.
-const PARALLEL_THRESHOLD: usize = 4096;
+/// Nodes at least this large are split as rayon tasks before the wide tree is assembled over
+/// them (`wide::assemble`); smaller subtrees are split and assembled in one flat run each.
+pub(super) const PARALLEL_THRESHOLD: usize = 4096;
 /// Nodes with at least this many primitives choose their split from every `SAMPLE_STRIDE`th
 /// primitive (at least 256 samples for 16 bins): the plane barely moves (SAH cost on the 2 M-
 /// triangle test mesh 52.56 unsampled, 52.53 sampled from 16384, 52.55 from 1024, 52.58 from
@@ -163,76 +163,8 @@ fn truncate(v: Vec4) -> [i32; 4] {
     }
 }
 
-/// Flattened subtrees: a sequential subtree is built into its own run of the arena (child links
-/// relative to the run's start); parallel levels link those in a small tree that `flatten`
-/// copies out once.
-enum Part<'a> {
-    Flat(&'a [BvhNode]),
-    Split {
-        node: BvhNode,
-        /// Nodes in this part, itself included.
-        size: usize,
-        children: Box<(Part<'a>, Part<'a>)>,
-    },
-}
-
-impl Part<'_> {
-    fn size(&self) -> usize {
-        match self {
-            Part::Flat(nodes) => nodes.len(),
-            Part::Split { size, .. } => *size,
-        }
-    }
-}
-
-/// Where sequential subtrees keep their nodes until `flatten`. Each is built in a per-thread
-/// scratch vector (warm in cache, reused) and then claims an exact run of one buffer, in
-/// completion order (`flatten` restores depth-first order, so the tree does not depend on it).
-/// The build so touches about as much fresh memory as the tree holds, and the 4-wide tree then
-/// reuses those pages: on this project's virtual machines a first write to a fresh page costs
-/// up to about 1 ms per MB (docs/performance.md, sessions 7 and 8).
-struct Arena {
-    buf: Vec<BvhNode>,
-    base: *mut BvhNode,
-    used: AtomicUsize,
-}
-
-// SAFETY: threads write only the disjoint runs that `claim` hands out, through `base`; `buf` is
-// not touched until the arena is dropped.
-unsafe impl Sync for Arena {}
-
-impl Arena {
-    /// Room for every node of a tree over `n` primitives (at most 2n − 1), in whole wide nodes
-    /// (four binary ones each) for `into_wide`.
-    fn new(n: usize) -> Arena {
-        let mut buf = vec_huge((2 * n).next_multiple_of(4));
-        let base = buf.as_mut_ptr();
-        Arena { buf, base, used: AtomicUsize::new(0) }
-    }
-
-    /// The buffer, its claimed pages already faulted in, as an empty vector for the wide tree.
-    fn into_wide(self) -> Vec<Bvh4Node> {
-        recycle(self.buf)
-    }
-
-    fn claim(&self, nodes: &[BvhNode]) -> &[BvhNode] {
-        let start = self.used.fetch_add(nodes.len(), Ordering::Relaxed);
-        assert!(start + nodes.len() <= self.buf.capacity(), "BVH arena overflow");
-        // SAFETY: [start, start + len) lies in the buffer's capacity and no other claim overlaps
-        // it; the run is fully written before the shared slice is made.
-        unsafe {
-            let run = self.base.add(start);
-            std::ptr::copy_nonoverlapping(nodes.as_ptr(), run, nodes.len());
-            std::slice::from_raw_parts(run, nodes.len())
-        }
-    }
-}
-
-thread_local! {
-    static SCRATCH: RefCell<Vec<BvhNode>> = const { RefCell::new(Vec::new()) };
-}
-
-/// Builds the BVH over `triangles` (scene order).
+/// Builds the BVH over `triangles` (scene order): the binary SAH splits, each made once, and the
+/// 4-wide GPU tree assembled from them as they are made (`wide::assemble`).
 pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
     let start = Instant::now();
     assert!(
@@ -240,8 +172,8 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         "BVH over {} triangles: at most 1.6 G",
         triangles.len()
     );
-    // Room for the nodes too (at most 2n − 1), which reuse the references' pages.
-    let mut prims: Vec<Prim> = vec_huge(2 * triangles.len());
+    // Room for the wide tree too (whole 128-byte nodes), which reuses the references' pages.
+    let mut prims: Vec<Prim> = vec_huge((2 * triangles.len()).next_multiple_of(4));
     triangles
         .par_iter()
         .enumerate()
@@ -258,34 +190,147 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         })
         .collect_into_vec(&mut prims);
     let mut order = vec_huge(prims.len());
-    let (nodes, wide_buf) = if prims.is_empty() {
-        (Vec::new(), Vec::new())
+    let (wide, stats, root_area, mut tris) = if prims.is_empty() {
+        (wide::WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 }, wide::Stats::default(), 0.0, Vec::new())
     } else {
         let (bounds, cbounds) = extent(&prims);
-        let arena = Arena::new(prims.len());
-        let root = build_range(&mut prims, &arena, 0, 0, bounds, cbounds);
+        let arena = wide::Arena::new(prims.len());
+        let (root, stats) = wide::assemble(Node::new(&mut prims, 0, 0, bounds, cbounds), &arena);
         prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
-        let size = root.size();
-        // The references' pages, already faulted in, hold the nodes (`prims` has room for 2n).
-        let mut nodes: Vec<BvhNode> = recycle(prims);
-        nodes.reserve(size);
-        flatten(root, &mut nodes.spare_capacity_mut()[..size], 0);
-        // SAFETY: flatten wrote every one of the `size` slots (each part fills exactly its size).
-        unsafe { nodes.set_len(size) };
-        (nodes, arena.into_wide())
+        // The references' pages, already faulted in, hold the wide tree, and the arena's the
+        // triangles.
+        let wide = wide::flatten(root, &stats, recycle(prims));
+        (wide, stats, bounds.area(), arena.into_triangles())
     };
-    let binary_seconds = start.elapsed().as_secs_f64();
-    let wide = wide::collapse(&nodes, wide_buf);
-    let collapse_seconds = start.elapsed().as_secs_f64() - binary_seconds;
-    let mut tris = vec_huge(order.len());
     order.par_iter().map(|&i| triangles[i as usize]).collect_into_vec(&mut tris);
     Bvh {
-        nodes,
         wide,
         triangles: tris,
         order,
+        binary_nodes: stats.binary_nodes,
+        binary_depth: stats.binary_depth,
+        sah_cost: (stats.sah / root_area.max(f32::MIN_POSITIVE) as f64) as f32,
         build_seconds: start.elapsed().as_secs_f64(),
-        collapse_seconds,
+    }
+}
+
+/// A node of the binary SAH tree: its primitives (at `offset` in BVH order), depth, bounds and
+/// centroid bounds, and how it splits once that is decided (`split: None` until then).
+pub(super) struct Node<'p> {
+    prims: &'p mut [Prim],
+    offset: usize,
+    depth: usize,
+    bounds: Aabb,
+    cbounds: Aabb,
+    split: Option<Split>,
+}
+
+/// What the wide tree needs of a binary node besides its primitives.
+#[derive(Clone, Copy)]
+pub(super) struct Info {
+    /// Where its primitives start in BVH order.
+    pub offset: usize,
+    pub len: usize,
+    /// Its depth in the binary tree (the root's is 0).
+    pub depth: usize,
+    pub lo: [f32; 3],
+    pub hi: [f32; 3],
+    /// Its surface area, the SAH's measure.
+    pub area: f32,
+}
+
+impl<'p> Node<'p> {
+    fn new(prims: &'p mut [Prim], offset: usize, depth: usize, bounds: Aabb, cbounds: Aabb) -> Self {
+        Node { prims, offset, depth, bounds, cbounds, split: None }
+    }
+    pub fn len(&self) -> usize {
+        self.prims.len()
+    }
+    pub fn info(&self) -> Info {
+        Info {
+            offset: self.offset,
+            len: self.prims.len(),
+            depth: self.depth,
+            lo: self.bounds.lo.truncate().into(),
+            hi: self.bounds.hi.truncate().into(),
+            area: self.bounds.area(),
+        }
+    }
+    /// Chooses its split (partitioning its primitives), once.
+    pub fn decide(&mut self) {
+        if self.split.is_none() {
+            let s = split(self.prims, self.depth, &self.bounds, &self.cbounds);
+            debug_assert!(s.is_some() || self.prims.len() <= MAX_LEAF || self.depth + 2 >= MAX_DEPTH);
+            self.split = Some(s);
+        }
+    }
+    /// Whether it is a leaf, deciding only where that is in doubt: `split` makes every node of
+    /// more than MAX_LEAF primitives above the depth limit interior.
+    pub fn is_leaf(&mut self) -> bool {
+        if self.split.is_none() && (self.prims.len() <= MAX_LEAF || self.depth + 2 >= MAX_DEPTH) {
+            self.decide();
+        }
+        matches!(self.split, Some(None))
+    }
+    /// Splits the whole subtree depth-first into `out` (second-child links are indices into
+    /// `out`).
+    pub fn build_flat(mut self, out: &mut Vec<FlatNode>) {
+        self.decide();
+        let split = self.split.flatten();
+        flat(self.prims, self.offset, self.depth, &self.bounds, split, out);
+    }
+    /// Its two children, their splits not yet decided.
+    pub fn children(mut self) -> (Node<'p>, Node<'p>) {
+        self.decide();
+        let (mid, (lb, lcb), (rb, rcb)) = self.split.flatten().expect("children of a leaf");
+        let (l, r) = self.prims.split_at_mut(mid);
+        let (o, d) = (self.offset, self.depth + 1);
+        (Node::new(l, o, d, lb, lcb), Node::new(r, o + mid, d, rb, rcb))
+    }
+}
+
+/// A node of a flat binary subtree, depth-first: an interior node's first child is the next
+/// node, its second `left_or_first`; a leaf (`count` > 0) holds primitives `left_or_first ..+
+/// count` in BVH order.
+#[derive(Clone, Copy, Default)]
+pub(super) struct FlatNode {
+    pub lo: [f32; 3],
+    pub left_or_first: u32,
+    pub hi: [f32; 3],
+    pub count: u32,
+}
+
+impl FlatNode {
+    pub fn is_leaf(&self) -> bool {
+        self.count > 0
+    }
+    /// Its surface area (as `Aabb::area`, the SAH's measure).
+    pub fn area(&self) -> f32 {
+        let d = [self.hi[0] - self.lo[0], self.hi[1] - self.lo[1], self.hi[2] - self.lo[2]];
+        if d[0] < 0.0 {
+            0.0
+        } else {
+            2.0 * (d[0] * d[1] + d[1] * d[2] + d[2] * d[0])
+        }
+    }
+}
+
+/// `Node::build_flat` below a node that splits as `s`: one compact node pushed per split,
+/// nothing moved but the primitives.
+fn flat(prims: &mut [Prim], offset: usize, depth: usize, bounds: &Aabb, s: Split, out: &mut Vec<FlatNode>) {
+    let (lo, hi) = (bounds.lo.truncate().into(), bounds.hi.truncate().into());
+    match s {
+        None => out.push(FlatNode { lo, left_or_first: offset as u32, hi, count: prims.len() as u32 }),
+        Some((mid, (lb, lcb), (rb, rcb))) => {
+            let idx = out.len();
+            out.push(FlatNode { lo, left_or_first: 0, hi, count: 0 });
+            let (left, right) = prims.split_at_mut(mid);
+            let ls = split(left, depth + 1, &lb, &lcb);
+            flat(left, offset, depth + 1, &lb, ls, out);
+            out[idx].left_or_first = out.len() as u32;
+            let rs = split(right, depth + 1, &rb, &rcb);
+            flat(right, offset + mid, depth + 1, &rb, rs, out);
+        }
     }
 }
 
@@ -310,24 +355,6 @@ fn extent(prims: &[Prim]) -> (Aabb, Aabb) {
             (a, ca)
         },
     )
-}
-
-fn leaf(bounds: &Aabb, first: usize, count: usize) -> BvhNode {
-    BvhNode {
-        lo: bounds.lo.truncate().into(),
-        left_or_first: first as u32,
-        hi: bounds.hi.truncate().into(),
-        count: count as u32,
-    }
-}
-
-fn interior(bounds: &Aabb) -> BvhNode {
-    BvhNode {
-        lo: bounds.lo.truncate().into(),
-        left_or_first: 0,
-        hi: bounds.hi.truncate().into(),
-        count: 0,
-    }
 }
 
 /// How a node is split: (number of primitives on the left, both sides' bounds and centroid
@@ -450,63 +477,6 @@ fn split_pair(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
         (p.bounds, Aabb { lo: c, hi: c })
     };
     Some((1, side(&prims[0]), side(&prims[1])))
-}
-
-fn build_range<'a>(
-    prims: &mut [Prim],
-    arena: &'a Arena,
-    offset: usize,
-    depth: usize,
-    bounds: Aabb,
-    cbounds: Aabb,
-) -> Part<'a> {
-    if prims.len() < PARALLEL_THRESHOLD {
-        // Sequential from here on (no rayon inside), so no other task on this thread borrows it.
-        return SCRATCH.with(|scratch| {
-            let mut out = scratch.borrow_mut();
-            out.clear();
-            build_flat(prims, offset, depth, &bounds, &cbounds, &mut out);
-            Part::Flat(arena.claim(&out))
-        });
-    }
-    match split(prims, depth, &bounds, &cbounds) {
-        None => Part::Flat(arena.claim(&[leaf(&bounds, offset, prims.len())])),
-        Some((mid, (lb, lcb), (rb, rcb))) => {
-            let (left, right) = prims.split_at_mut(mid);
-            let children = rayon::join(
-                || build_range(left, arena, offset, depth + 1, lb, lcb),
-                || build_range(right, arena, offset + mid, depth + 1, rb, rcb),
-            );
-            Part::Split {
-                node: interior(&bounds),
-                size: 1 + children.0.size() + children.1.size(),
-                children: Box::new(children),
-            }
-        }
-    }
-}
-
-/// Builds a subtree depth-first into `out` (interior nodes' second-child links are indices into
-/// `out`, which `flatten` rebases).
-fn build_flat(
-    prims: &mut [Prim],
-    offset: usize,
-    depth: usize,
-    bounds: &Aabb,
-    cbounds: &Aabb,
-    out: &mut Vec<BvhNode>,
-) {
-    match split(prims, depth, bounds, cbounds) {
-        None => out.push(leaf(bounds, offset, prims.len())),
-        Some((mid, (lb, lcb), (rb, rcb))) => {
-            let idx = out.len();
-            out.push(interior(bounds));
-            let (left, right) = prims.split_at_mut(mid);
-            build_flat(left, offset, depth + 1, &lb, &lcb, out);
-            out[idx].left_or_first = out.len() as u32;
-            build_flat(right, offset + mid, depth + 1, &rb, &rcb, out);
-        }
-    }
 }
 
 /// Per-axis bins: bounds and counts of the primitives whose centroid falls in each bin.
@@ -669,29 +639,4 @@ fn partition_with<const BOUNDS: bool>(
         hi: 0.5 * b.hi,
     };
     (i, (lb, half(lcb)), (rb, half(rcb)))
-}
-
-/// Copies the parts out depth-first into `out` (exactly `part.size()` slots; `base` is the index
-/// of `out[0]`), rebasing each flat array's interior links: parts in parallel, as they were built.
-fn flatten(part: Part, out: &mut [MaybeUninit<BvhNode>], base: u32) {
-    match part {
-        Part::Flat(nodes) => {
-            for (o, &n) in out.iter_mut().zip(nodes) {
-                let mut n = n;
-                if !n.is_leaf() {
-                    n.left_or_first += base;
-                }
-                o.write(n);
-            }
-        }
-        Part::Split { mut node, children, .. } => {
-            let (l, r) = *children;
-            let (first, rest) = out.split_first_mut().expect("a split part has a node");
-            let (lo, hi) = rest.split_at_mut(l.size());
-            node.left_or_first = base + 1 + lo.len() as u32;
-            first.write(node);
-            let right_base = node.left_or_first;
-            rayon::join(|| flatten(l, lo, base + 1), || flatten(r, hi, right_base));
-        }
-    }
 }

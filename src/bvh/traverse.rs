@@ -1,6 +1,7 @@
 //! CPU traversal: the reference the GPU's `intersect` stage is tested against.
 
-use super::{triangle, Bvh, BvhNode, MAX_DEPTH};
+use super::wide::EMPTY_SLOT;
+use super::{triangle, Bvh};
 use glam::Vec3;
 
 #[derive(Clone, Copy, Debug)]
@@ -25,9 +26,9 @@ pub fn safe_inverse(d: Vec3) -> Vec3 {
 }
 
 /// Slab test, t_max widened by 1 + 2γ(3) as in pbrt-v4 so rounding never culls a box that is hit.
-pub fn intersect_box(n: &BvhNode, o: Vec3, inv_d: Vec3, t_max: f32) -> Option<f32> {
-    let t0 = (Vec3::from(n.lo) - o) * inv_d;
-    let t1 = (Vec3::from(n.hi) - o) * inv_d;
+pub fn intersect_box(lo: Vec3, hi: Vec3, o: Vec3, inv_d: Vec3, t_max: f32) -> Option<f32> {
+    let t0 = (lo - o) * inv_d;
+    let t1 = (hi - o) * inv_d;
     let tnear = t0.min(t1);
     let tfar = t0.max(t1) * (1.0 + 2.0 * triangle::gamma(3.0));
     let enter = tnear.x.max(tnear.y).max(tnear.z).max(0.0);
@@ -36,58 +37,42 @@ pub fn intersect_box(n: &BvhNode, o: Vec3, inv_d: Vec3, t_max: f32) -> Option<f3
 }
 
 impl Bvh {
+    /// The closest hit through the 4-wide tree the GPU traverses (shaders/bvh.wgsl `trace`): a
+    /// node's leaf children first, then its interior children in reach, nearest first.
     pub fn closest_hit(&self, ray: &Ray) -> Option<Hit> {
-        if self.nodes.is_empty() {
+        let nodes = &self.wide().nodes;
+        if nodes.is_empty() {
             return None;
         }
         let inv_d = safe_inverse(ray.d);
         let mut best: Option<Hit> = None;
         let mut t_max = ray.t_max;
-        let mut stack = [0u32; MAX_DEPTH];
-        let mut sp = 0usize;
-        let mut node = 0usize;
-        if intersect_box(&self.nodes[0], ray.o, inv_d, t_max).is_none() {
-            return None;
-        }
-        loop {
-            let n = &self.nodes[node];
-            if n.is_leaf() {
-                for i in n.left_or_first..n.left_or_first + n.count {
-                    let [p0, p1, p2] = self.triangles[i as usize];
-                    if let Some((t, b1, b2)) = triangle::intersect(ray.o, ray.d, t_max, p0, p1, p2) {
-                        t_max = t;
-                        best = Some(Hit { t, tri: i, b1, b2 });
+        let mut stack = vec![0u32];
+        while let Some(i) = stack.pop() {
+            let n = &nodes[i as usize];
+            let mut inner: Vec<(f32, u32)> = Vec::with_capacity(4);
+            for k in 0..4 {
+                if n.count[k] == EMPTY_SLOT {
+                    continue;
+                }
+                let lo = Vec3::new(n.lo_x[k], n.lo_y[k], n.lo_z[k]);
+                let hi = Vec3::new(n.hi_x[k], n.hi_y[k], n.hi_z[k]);
+                let Some(enter) = intersect_box(lo, hi, ray.o, inv_d, t_max) else { continue };
+                if n.count[k] == 0 {
+                    inner.push((enter, n.child[k]));
+                    continue;
+                }
+                for t in n.child[k]..n.child[k] + n.count[k] {
+                    let [p0, p1, p2] = self.triangles[t as usize];
+                    if let Some((t_hit, b1, b2)) = triangle::intersect(ray.o, ray.d, t_max, p0, p1, p2) {
+                        t_max = t_hit;
+                        best = Some(Hit { t: t_hit, tri: t, b1, b2 });
                     }
                 }
-            } else {
-                let a = node + 1;
-                let b = n.left_or_first as usize;
-                let ta = intersect_box(&self.nodes[a], ray.o, inv_d, t_max);
-                let tb = intersect_box(&self.nodes[b], ray.o, inv_d, t_max);
-                match (ta, tb) {
-                    (Some(x), Some(y)) => {
-                        let (near, far) = if x <= y { (a, b) } else { (b, a) };
-                        stack[sp] = far as u32;
-                        sp += 1;
-                        node = near;
-                        continue;
-                    }
-                    (Some(_), None) => {
-                        node = a;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = b;
-                        continue;
-                    }
-                    (None, None) => {}
-                }
             }
-            if sp == 0 {
-                break;
-            }
-            sp -= 1;
-            node = stack[sp] as usize;
+            // Farthest pushed first, so the nearest is popped next.
+            inner.sort_by(|a, b| b.0.total_cmp(&a.0));
+            stack.extend(inner.iter().filter(|&&(enter, _)| enter <= t_max).map(|&(_, c)| c));
         }
         best
     }

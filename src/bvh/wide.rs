@@ -5,13 +5,24 @@
 //! ray visits about half as many nodes: both matter on a GPU (fewer dependent fetches) and on a
 //! CPU adapter (lavapipe runs each invocation as one SIMD lane: a loop lasts as long as its
 //! slowest lane).
+//!
+//! The collapse runs inside the build, as Embree builds its wide BVHs directly: the top of the
+//! binary tree (nodes of ≥ `PARALLEL_THRESHOLD` primitives) is split in parallel and collapsed
+//! from a small tree of its nodes; each subtree below is split into a per-thread scratch of
+//! compact nodes and collapsed from there while still in cache. Collapsing afterwards took two
+//! more walks over all 4 M binary nodes of a 2 M-triangle build, mostly out of cache, a sixth of
+//! its time (docs/performance.md, session 12). No binary tree is kept; what the host reports of
+//! it (SAH cost, depth, node count) is summed on the way.
 
+use super::build::{FlatNode, Info, Node, PARALLEL_THRESHOLD};
 use super::memory::vec_huge;
-use super::BvhNode;
+use super::{INTERSECTION_COST, TRAVERSAL_COST};
 use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
 use rayon::prelude::*;
+use std::cell::RefCell;
 use std::mem::MaybeUninit;
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// `count` of a child slot that holds nothing (its box is never tested as hit).
 pub const EMPTY_SLOT: u32 = u32::MAX;
@@ -24,7 +35,7 @@ pub const STACK_REGS: u32 = 8;
 /// Four child boxes, SoA by axis; child k is interior node `child[k]` when `count[k]` is 0, a leaf
 /// of triangles `child[k] ..+ count[k]` otherwise, or nothing when `count[k]` is `EMPTY_SLOT`.
 /// Shared with WGSL `Bvh4Node` (shaders/types.wgsl).
-/// Aligned as `BvhNode`: the build's arena becomes the wide tree's buffer.
+/// Aligned as the build's primitive references, whose buffer the tree reuses.
 #[repr(C, align(16))]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Bvh4Node {
@@ -45,121 +56,395 @@ pub struct WideBvh {
     pub depth: u32,
 }
 
-fn area(n: &BvhNode) -> f32 {
-    let d = [n.hi[0] - n.lo[0], n.hi[1] - n.lo[1], n.hi[2] - n.lo[2]];
+/// What the assembly of a wide subtree learns of it and of the binary nodes it holds.
+#[derive(Clone, Copy, Default)]
+pub(super) struct Stats {
+    /// Σ cost × surface area over the binary nodes (the SAH cost times the root's area).
+    pub sah: f64,
+    pub binary_nodes: usize,
+    /// Levels of the binary tree (a lone leaf is 1).
+    pub binary_depth: usize,
+    /// Wide nodes.
+    pub nodes: usize,
+    /// Stack entries a traversal of the subtree needs (`WideBvh::stack_need`).
+    pub stack_need: u32,
+    pub depth: u32,
+}
+
+impl Stats {
+    fn binary(&mut self, n: &Info, cost: f32) {
+        self.sah += (cost * n.area) as f64;
+        self.binary_nodes += 1;
+        self.binary_depth = self.binary_depth.max(n.depth + 1);
+    }
+
+    /// A wide node's, from its own binary nodes' (`self`) and its interior children's subtrees'
+    /// in slot order. Popped from an empty stack, a node pushes its m interior children; each is
+    /// then popped with at most m − 1 siblings still below it: need = max(m, m − 1 + max need).
+    fn with_children(mut self, children: impl Iterator<Item = Stats>) -> Stats {
+        let (mut m, mut need, mut depth) = (0u32, 0u32, 0u32);
+        self.nodes = 1;
+        for c in children {
+            self.sah += c.sah;
+            self.binary_nodes += c.binary_nodes;
+            self.binary_depth = self.binary_depth.max(c.binary_depth);
+            self.nodes += c.nodes;
+            need = need.max(c.stack_need);
+            depth = depth.max(c.depth);
+            m += 1;
+        }
+        self.stack_need = if m == 0 { 0 } else { m.max(m - 1 + need) };
+        self.depth = 1 + depth;
+        self
+    }
+}
+
+/// A binary tree as the collapse reads it, its nodes named by `K`.
+trait Binary {
+    type K: Copy;
+    fn is_leaf(&mut self, k: Self::K) -> bool;
+    fn info(&self, k: Self::K) -> Info;
+    /// The measure by which the collapse opens children: their surface area (halved; same
+    /// order).
+    fn half_area(&self, k: Self::K) -> f32 {
+        half_area(self.info(k).lo, self.info(k).hi)
+    }
+    /// An interior node's two children.
+    fn open(&mut self, k: Self::K) -> (Self::K, Self::K);
+}
+
+fn half_area(lo: [f32; 3], hi: [f32; 3]) -> f32 {
+    let d = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
     d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
 }
 
-/// Collapses the binary tree: each wide node takes its binary node's two children and, while it
-/// has fewer than four, replaces the interior child of largest surface area by that child's two
-/// children (the SAH's choice: the child most likely to be entered is opened). Two passes, each
-/// in parallel over subtrees: one counts each wide subtree's nodes, the other writes every
-/// subtree into its own slice of the depth-first output: `buf` (empty) where it has the room.
-pub(super) fn collapse(nodes: &[BvhNode], buf: Vec<Bvh4Node>) -> WideBvh {
-    let mut out = WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 };
-    if nodes.is_empty() {
-        return out;
-    }
-    let counts: Vec<AtomicU32> = (0..nodes.len()).map(|_| AtomicU32::new(0)).collect();
-    let total = count(nodes, 0, &counts, 0) as usize;
-    out.nodes = if buf.capacity() >= total { buf } else { vec_huge(total) };
-    let (need, depth) = emit(nodes, 0, &counts, &mut out.nodes.spare_capacity_mut()[..total], 0, 0);
-    // SAFETY: emit wrote all `total` slots (each subtree fills exactly its counted slice).
-    unsafe { out.nodes.set_len(total) };
-    out.stack_need = need;
-    out.depth = depth;
-    out
-}
-
-/// The wide tree's top levels fan out in parallel; each subtree from this level down is one
-/// sequential task (up to 4^6 of them: plenty to share among cores).
-const PARALLEL_LEVELS: u32 = 6;
-
-/// The binary nodes that wide node `b` holds as its children (see `Bvh::wide`), in slot order.
-fn kids(nodes: &[BvhNode], b: usize) -> ([usize; 4], usize) {
-    let (mut kids, mut m) = ([b, 0, 0, 0], 1);
-    if !nodes[b].is_leaf() {
-        (kids[0], kids[1], m) = (b + 1, nodes[b].left_or_first as usize, 2);
+/// The binary nodes that become the children of the wide node headed by `head`, in slot order:
+/// the head's two children; while fewer than four, the interior child of largest area (the last
+/// of equals) is replaced by its two children (the SAH's choice: the child most likely to be
+/// entered is opened). A leaf head (a one-leaf tree) is its own only child. Writes the node's
+/// boxes and leaf runs (interior slots get count 0, their child index once it is known) and
+/// counts the head, the opened nodes and the leaves in `stats`.
+fn collapse<T: Binary>(t: &mut T, head: T::K, stats: &mut Stats) -> (Bvh4Node, [T::K; 4], usize) {
+    let mut kids = [head; 4];
+    let mut m = 1;
+    if !t.is_leaf(head) {
+        stats.binary(&t.info(head), TRAVERSAL_COST);
+        (kids[0], kids[1]) = t.open(head);
+        m = 2;
     }
     while m < 4 {
-        // The interior child of largest area (the last of equals, as `max_by` picks).
         let mut open: Option<(usize, f32)> = None;
         for (i, &k) in kids[..m].iter().enumerate() {
-            if !nodes[k].is_leaf() && open.is_none_or(|(_, a)| area(&nodes[k]) >= a) {
-                open = Some((i, area(&nodes[k])));
+            if !t.is_leaf(k) {
+                let a = t.half_area(k);
+                if open.is_none_or(|(_, o)| a >= o) {
+                    open = Some((i, a));
+                }
             }
         }
         let Some((i, _)) = open else { break };
         let k = kids[i];
-        // As `swap_remove` and two pushes did: the slot order is part of the layout.
+        stats.binary(&t.info(k), TRAVERSAL_COST);
+        // The slot order is part of the layout: the last slot moves into the opened one.
         kids[i] = kids[m - 1];
-        kids[m - 1] = k + 1;
-        kids[m] = nodes[k].left_or_first as usize;
+        (kids[m - 1], kids[m]) = t.open(k);
         m += 1;
     }
-    (kids, m)
-}
-
-/// Counts the wide nodes of the subtree rooted at binary node `b`, recording each interior kid's.
-fn count(nodes: &[BvhNode], b: usize, counts: &[AtomicU32], level: u32) -> u32 {
-    let (kids, m) = kids(nodes, b);
-    let interior = kids[..m].iter().copied().filter(|&k| !nodes[k].is_leaf());
-    let below: u32 = if level < PARALLEL_LEVELS {
-        interior.collect::<Vec<_>>().into_par_iter().map(|k| count(nodes, k, counts, level + 1)).sum()
-    } else {
-        interior.map(|k| count(nodes, k, counts, level + 1)).sum()
-    };
-    counts[b].store(1 + below, Ordering::Relaxed);
-    1 + below
-}
-
-/// Writes the wide subtree for binary node `b` into `out` (its counted size; `base` is the index
-/// of `out[0]`); returns (stack need, depth). A node popped from an empty stack pushes its m
-/// interior children, then each child is popped with at most m − 1 siblings still below it:
-/// need = max(m, m − 1 + max need of a child).
-fn emit(nodes: &[BvhNode], b: usize, counts: &[AtomicU32], out: &mut [MaybeUninit<Bvh4Node>], base: u32, level: u32) -> (u32, u32) {
-    let (kids, m) = kids(nodes, b);
-    let kids = &kids[..m];
     let mut node = Bvh4Node { count: [EMPTY_SLOT; 4], ..Default::default() };
-    let (first, mut rest) = out.split_first_mut().expect("a wide subtree has a node");
-    // Each interior kid's subtree takes the next slice of the output, in slot order.
-    let mut jobs: [Option<(usize, &mut [MaybeUninit<Bvh4Node>], u32)>; 4] = [None, None, None, None];
-    let mut next = base + 1;
-    for (slot, &k) in kids.iter().enumerate() {
-        let n = &nodes[k];
-        node.lo_x[slot] = n.lo[0];
-        node.lo_y[slot] = n.lo[1];
-        node.lo_z[slot] = n.lo[2];
-        node.hi_x[slot] = n.hi[0];
-        node.hi_y[slot] = n.hi[1];
-        node.hi_z[slot] = n.hi[2];
-        if n.is_leaf() {
-            node.child[slot] = n.left_or_first;
-            node.count[slot] = n.count;
+    for (slot, &k) in kids[..m].iter().enumerate() {
+        let n = t.info(k);
+        (node.lo_x[slot], node.lo_y[slot], node.lo_z[slot]) = (n.lo[0], n.lo[1], n.lo[2]);
+        (node.hi_x[slot], node.hi_y[slot], node.hi_z[slot]) = (n.hi[0], n.hi[1], n.hi[2]);
+        if t.is_leaf(k) {
+            stats.binary(&n, INTERSECTION_COST * n.len as f32);
+            node.child[slot] = n.offset as u32;
+            node.count[slot] = n.len as u32;
         } else {
-            let size = counts[k].load(Ordering::Relaxed);
-            let (mine, others) = std::mem::take(&mut rest).split_at_mut(size as usize);
-            rest = others;
-            node.child[slot] = next;
             node.count[slot] = 0;
-            jobs[slot] = Some((k, mine, next));
-            next += size;
         }
     }
-    first.write(node);
-    let interior = jobs.iter().flatten().count() as u32;
-    let run = |(k, mine, at): (usize, &mut [MaybeUninit<Bvh4Node>], u32)| emit(nodes, k, counts, mine, at, level + 1);
-    let (mut child_need, mut child_depth) = (0, 0);
-    let mut take = |(need, depth): (u32, u32)| {
-        child_need = child_need.max(need);
-        child_depth = child_depth.max(depth);
-    };
-    if level < PARALLEL_LEVELS {
-        let below: Vec<(u32, u32)> = jobs.into_iter().flatten().collect::<Vec<_>>().into_par_iter().map(run).collect();
-        below.into_iter().for_each(&mut take);
-    } else {
-        jobs.into_iter().flatten().map(run).for_each(&mut take);
+    (node, kids, m)
+}
+
+/// The top of the binary tree: every node of at least `PARALLEL_THRESHOLD` primitives and its
+/// children, split in parallel (rayon tasks, as a binary build) before any wide node is made;
+/// the wide nodes' choices then wait on no split up there.
+enum Upper<'p> {
+    Inner(Info, Box<(Upper<'p>, Upper<'p>)>),
+    /// A node of fewer primitives (or a leaf), its own split decided.
+    Below(Node<'p>),
+}
+
+fn grow(mut node: Node) -> Upper {
+    node.decide();
+    if node.len() < PARALLEL_THRESHOLD || node.is_leaf() {
+        return Upper::Below(node);
     }
-    let need = if interior == 0 { 0 } else { interior.max(interior - 1 + child_need) };
-    (need, 1 + child_depth)
+    let info = node.info();
+    let (l, r) = node.children();
+    let children = rayon::join(|| grow(l), || grow(r));
+    Upper::Inner(info, Box::new(children))
+}
+
+/// The top's nodes that one wide node is collapsed from, by index; opening a node below the top
+/// splits its children's primitives as it goes.
+struct Top<'p>(Vec<Option<Upper<'p>>>);
+
+impl<'p> Top<'p> {
+    fn get(&self, k: usize) -> &Upper<'p> {
+        self.0[k].as_ref().expect("a node of the top is opened once")
+    }
+    fn take(&mut self, k: usize) -> Upper<'p> {
+        self.0[k].take().expect("a node of the top is opened once")
+    }
+}
+
+impl Binary for Top<'_> {
+    type K = usize;
+    fn is_leaf(&mut self, k: usize) -> bool {
+        match self.0[k].as_mut().expect("a node of the top is opened once") {
+            Upper::Inner(..) => false,
+            Upper::Below(n) => n.is_leaf(),
+        }
+    }
+    fn info(&self, k: usize) -> Info {
+        match self.get(k) {
+            Upper::Inner(info, _) => *info,
+            Upper::Below(n) => n.info(),
+        }
+    }
+    fn open(&mut self, k: usize) -> (usize, usize) {
+        let (l, r) = match self.take(k) {
+            Upper::Inner(_, children) => *children,
+            Upper::Below(n) => {
+                let (l, r) = n.children();
+                (Upper::Below(l), Upper::Below(r))
+            }
+        };
+        self.0.push(Some(l));
+        self.0.push(Some(r));
+        (self.0.len() - 2, self.0.len() - 1)
+    }
+}
+
+/// A flat binary subtree (`Node::build_flat`) as the collapse reads it: nodes by index, with
+/// their depth.
+struct Flat<'a>(&'a [FlatNode]);
+
+impl Binary for Flat<'_> {
+    type K = (u32, u32);
+    fn is_leaf(&mut self, (k, _): (u32, u32)) -> bool {
+        self.0[k as usize].is_leaf()
+    }
+    fn info(&self, (k, depth): (u32, u32)) -> Info {
+        let n = &self.0[k as usize];
+        Info { offset: n.left_or_first as usize, len: n.count as usize, depth: depth as usize, lo: n.lo, hi: n.hi, area: n.area() }
+    }
+    fn half_area(&self, (k, _): (u32, u32)) -> f32 {
+        half_area(self.0[k as usize].lo, self.0[k as usize].hi)
+    }
+    fn open(&mut self, (k, depth): (u32, u32)) -> ((u32, u32), (u32, u32)) {
+        ((k + 1, depth + 1), (self.0[k as usize].left_or_first, depth + 1))
+    }
+}
+
+/// Collapses the flat subtree from node `k` (a head) depth-first into `out` (child links are
+/// indices into `out`, rebased by `write`). It was just built, so it is read from cache.
+fn collapse_flat(bin: &mut Flat, k: (u32, u32), out: &mut Vec<Bvh4Node>) -> Stats {
+    let mut stats = Stats::default();
+    let (node, kids, m) = collapse(bin, k, &mut stats);
+    let idx = out.len();
+    out.push(node);
+    let mut below = [Stats::default(); 4];
+    let mut c = 0;
+    for (slot, &k) in kids[..m].iter().enumerate() {
+        if !bin.is_leaf(k) {
+            out[idx].child[slot] = out.len() as u32;
+            below[c] = collapse_flat(bin, k, out);
+            c += 1;
+        }
+    }
+    stats.with_children(below[..c].iter().copied())
+}
+
+/// The wide tree in pieces: the top's nodes, each with its interior children (in slot order) as
+/// parts, and below them subtrees in their own runs of the arena (child links relative to the
+/// run's start), at first by their index among the heads below the top.
+pub(super) enum Part<'a> {
+    Flat(&'a [Bvh4Node]),
+    Head(usize),
+    Wide { node: Bvh4Node, size: usize, own: Stats, children: Vec<Part<'a>> },
+}
+
+impl Part<'_> {
+    fn size(&self) -> usize {
+        match self {
+            Part::Flat(nodes) => nodes.len(),
+            Part::Wide { size, .. } => *size,
+            Part::Head(_) => unreachable!("heads are resolved before sizes are asked"),
+        }
+    }
+}
+
+/// Where the subtrees below the top keep their nodes until `flatten`. Each is assembled in a
+/// per-thread scratch vector (warm in cache, reused) and then claims an exact run of one buffer,
+/// in completion order (`flatten` restores depth-first order, so the tree does not depend on
+/// it). The buffer then holds the triangles in BVH order (`into_triangles`), on pages the runs
+/// already faulted in: on this project's virtual machines the kernel's zeroing of fresh pages
+/// took a fifth of a first build's time (docs/performance.md, sessions 7, 8 and 12).
+pub(super) struct Arena {
+    /// Allocated as the triangles' vector (their alignment), the nodes at a 16-byte boundary.
+    buf: Vec<[Vec3; 3]>,
+    base: *mut Bvh4Node,
+    capacity: usize,
+    used: AtomicUsize,
+}
+
+// SAFETY: threads write only the disjoint runs that `claim` hands out, through `base`; `buf` is
+// not touched until `into_triangles` consumes the arena.
+unsafe impl Sync for Arena {}
+
+impl Arena {
+    /// Room for every wide node of a tree over `n` primitives (each is headed by an interior
+    /// binary node, at most n − 1, or is a one-leaf tree's only node), and so for its n
+    /// triangles.
+    pub fn new(n: usize) -> Arena {
+        let align = std::mem::align_of::<Bvh4Node>();
+        let bytes = n.max(1) * std::mem::size_of::<Bvh4Node>() + align;
+        let mut buf: Vec<[Vec3; 3]> = vec_huge(bytes.div_ceil(std::mem::size_of::<[Vec3; 3]>()));
+        let start = buf.as_mut_ptr() as usize;
+        let skip = start.next_multiple_of(align) - start;
+        let capacity = (buf.capacity() * std::mem::size_of::<[Vec3; 3]>() - skip) / std::mem::size_of::<Bvh4Node>();
+        // SAFETY: `skip` < `align` bytes lies inside the allocation (it holds `align` spare bytes).
+        let base = unsafe { buf.as_mut_ptr().cast::<u8>().add(skip).cast::<Bvh4Node>() };
+        Arena { buf, base, capacity, used: AtomicUsize::new(0) }
+    }
+
+    fn claim(&self, nodes: &[Bvh4Node]) -> &[Bvh4Node] {
+        let start = self.used.fetch_add(nodes.len(), Ordering::Relaxed);
+        assert!(start + nodes.len() <= self.capacity, "BVH arena overflow");
+        // SAFETY: [start, start + len) lies in the buffer's capacity (past the aligned `base`)
+        // and no other claim overlaps it; the run is fully written before the shared slice is
+        // made.
+        unsafe {
+            let run = self.base.add(start);
+            std::ptr::copy_nonoverlapping(nodes.as_ptr(), run, nodes.len());
+            std::slice::from_raw_parts(run, nodes.len())
+        }
+    }
+
+    /// The buffer as an empty vector with room for the n triangles, once the tree is flattened
+    /// (taking the arena ends every borrow of its runs).
+    pub fn into_triangles(self) -> Vec<[Vec3; 3]> {
+        self.buf
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<(Vec<FlatNode>, Vec<Bvh4Node>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+}
+
+/// The wide tree over `root`, in three steps: the top of the binary tree split in parallel
+/// (`grow`); its wide nodes assembled, collecting the heads of the subtrees below; those
+/// subtrees split and assembled as parallel tasks, each in one flat run of `arena`.
+pub(super) fn assemble<'a>(root: Node, arena: &'a Arena) -> (Part<'a>, Stats) {
+    let mut heads = Vec::new();
+    let top = assemble_top(grow(root), &mut heads);
+    let flats: Vec<(&[Bvh4Node], Stats)> = heads
+        .into_par_iter()
+        .map(|head| {
+            SCRATCH.with(|scratch| {
+                let (bin, out) = &mut *scratch.borrow_mut();
+                bin.clear();
+                out.clear();
+                let depth = head.info().depth as u32;
+                head.build_flat(bin);
+                let stats = collapse_flat(&mut Flat(bin), (0, depth), out);
+                (arena.claim(out), stats)
+            })
+        })
+        .collect();
+    resolve(top, &flats)
+}
+
+fn assemble_top<'p>(head: Upper<'p>, heads: &mut Vec<Node<'p>>) -> Part<'static> {
+    let head = match head {
+        Upper::Below(n) => {
+            heads.push(n);
+            return Part::Head(heads.len() - 1);
+        }
+        inner => inner,
+    };
+    let mut own = Stats::default();
+    let mut top = Top(vec![Some(head)]);
+    let (node, kids, m) = collapse(&mut top, 0, &mut own);
+    let mut children = Vec::with_capacity(4);
+    for &k in &kids[..m] {
+        if !top.is_leaf(k) {
+            children.push(assemble_top(top.take(k), heads));
+        }
+    }
+    Part::Wide { node, size: 0, own, children }
+}
+
+/// The top's parts with the assembled subtrees in place of their heads, and the statistics of
+/// the whole.
+fn resolve<'a>(part: Part<'static>, flats: &[(&'a [Bvh4Node], Stats)]) -> (Part<'a>, Stats) {
+    match part {
+        Part::Head(i) => (Part::Flat(flats[i].0), flats[i].1),
+        Part::Wide { node, own, children, .. } => {
+            let below: Vec<(Part, Stats)> = children.into_iter().map(|c| resolve(c, flats)).collect();
+            let stats = own.with_children(below.iter().map(|(_, s)| *s));
+            let children = below.into_iter().map(|(p, _)| p).collect();
+            (Part::Wide { node, size: stats.nodes, own, children }, stats)
+        }
+        Part::Flat(_) => unreachable!("the top holds no flat runs yet"),
+    }
+}
+
+/// The wide tree, depth-first, in `buf` (empty) where it has the room.
+pub(super) fn flatten(root: Part, stats: &Stats, buf: Vec<Bvh4Node>) -> WideBvh {
+    let total = stats.nodes;
+    let mut nodes = if buf.capacity() >= total { buf } else { vec_huge(total) };
+    write(root, &mut nodes.spare_capacity_mut()[..total], 0);
+    // SAFETY: write filled all `total` slots (each part fills exactly its size).
+    unsafe { nodes.set_len(total) };
+    WideBvh { nodes, stack_need: stats.stack_need, depth: stats.depth }
+}
+
+/// Copies the parts out depth-first into `out` (exactly `part.size()` slots; `base` is the index
+/// of `out[0]`), rebasing each flat run's interior links: parts in parallel, as they were built.
+fn write(part: Part, out: &mut [MaybeUninit<Bvh4Node>], base: u32) {
+    match part {
+        Part::Flat(nodes) => {
+            for (o, &n) in out.iter_mut().zip(nodes) {
+                let mut n = n;
+                for k in 0..4 {
+                    if n.count[k] == 0 {
+                        n.child[k] += base;
+                    }
+                }
+                o.write(n);
+            }
+        }
+        Part::Wide { mut node, children, .. } => {
+            let (first, mut rest) = out.split_first_mut().expect("a wide part has a node");
+            let mut jobs = Vec::with_capacity(children.len());
+            let mut children = children.into_iter();
+            let mut next = base + 1;
+            for k in 0..4 {
+                if node.count[k] == 0 {
+                    let c = children.next().expect("a part for every interior slot");
+                    let (mine, others) = std::mem::take(&mut rest).split_at_mut(c.size());
+                    rest = others;
+                    node.child[k] = next;
+                    next += c.size() as u32;
+                    jobs.push((c, mine, node.child[k]));
+                }
+            }
+            first.write(node);
+            jobs.into_par_iter().for_each(|(c, mine, at)| write(c, mine, at));
+        }
+        Part::Head(_) => unreachable!("heads are resolved before the tree is written"),
+    }
 }

@@ -464,22 +464,21 @@ fn info(path: &Path) -> Result<()> {
     println!("bounds      {lo:.3} .. {hi:.3}");
     println!("features    {f}");
     println!(
-        "bvh         {} nodes, depth {}, SAH cost {:.2}, built in {:.1} ms",
-        bvh.nodes.len(),
+        "bvh         {} binary nodes, depth {}, SAH cost {:.2}; built in {:.1} ms: {:.2} M triangles/s",
+        bvh.binary_nodes,
         bvh.depth(),
         bvh.sah_cost(),
-        (bvh.build_seconds - bvh.collapse_seconds) * 1e3
+        bvh.build_seconds * 1e3,
+        tris.len() as f64 / bvh.build_seconds.max(1e-9) / 1e6
     );
     let wide = bvh.wide();
     println!(
-        "gpu bvh     4-wide: {} nodes ({} KiB), depth {}, traversal stack {} of {}, collapsed in {:.1} ms; {:.2} M triangles/s overall",
+        "gpu bvh     4-wide: {} nodes ({} KiB), depth {}, traversal stack {} of {}",
         wide.nodes.len(),
         wide.nodes.len() * std::mem::size_of::<crate::bvh::wide::Bvh4Node>() / 1024,
         wide.depth,
         wide.stack_need,
         crate::bvh::wide::STACK_SIZE,
-        bvh.collapse_seconds * 1e3,
-        tris.len() as f64 / bvh.build_seconds / 1e6
     );
     match Gpu::new() {
         Ok(g) => {
