@@ -28,9 +28,3 @@ fn camera_sample(l: u32, rng: ptr<function, u32>) -> CameraRay {
 fn splat_slot(l: u32, pixel: u32) -> u32 {
     return (l / pixel_count()) * pixel_count() + pixel;
 }
-
-// A megakernel invocation's next batch slot (`stride` invocations in all); false past the batch.
-fn next_slot(p: ptr<function, u32>, stride: u32) -> bool {
-    *p += stride;
-    return *p < batch.batch_size;
-}

@@ -1,11 +1,11 @@
 // The light and camera megakernels' loop (BDPT, VCM, PPM; light tracing): `camera` is a
 // constant at each entry point, so each pipeline keeps only its own branch.
-fn trace_subpaths(camera: bool, gid: vec3u, groups: vec3u, lane: u32) {
+fn trace_subpaths(camera: bool, lane: u32) {
     inline_lane = lane;
-    let stride = groups.x * WORKGROUP;
-    var p = gid.x;
+    let run = claim_slots();
+    var p = run.x;
     var rays = 0u;
-    if p < batch.batch_size {
+    if p < run.y {
         var path = start_subpath(camera, p);
         loop {
             let hit = trace(path.origin, path.dir, F32_MAX, false, lane);
@@ -17,7 +17,7 @@ fn trace_subpaths(camera: bool, gid: vec3u, groups: vec3u, lane: u32) {
                 alive = light_vertex(&path, p, hit);
             }
             if !alive {
-                if !next_slot(&p, stride) {
+                if !next_slot(&p, run.y) {
                     break;
                 }
                 path = start_subpath(camera, p);

@@ -43,7 +43,7 @@ fn every_stage_validates() {
             for stage in stages {
                 let path = format!("stages/{stage}");
                 let mut mods = vec![
-                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
+                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
                     "interaction", "lights", "microfacet", "bsdf",
                 ];
                 if stage.starts_with("grid_") && merging == "merging_none" {

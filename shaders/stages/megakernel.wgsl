@@ -3,22 +3,18 @@
 // Aila 2013 call this the megakernel). On lavapipe every storage-buffer access is a loop over
 // the SIMD lanes with a bounds check per word, and the wavefront moves about 70 words of path,
 // hit and shadow-ray state per bounce through storage; here a finished path stores 4 words for
-// `accumulate`. Each invocation traces the batch's slots p, p + N, p + 2N, … (N invocations in
-// all), starting the next as soon as one ends (path regeneration, Novák et al. 2010), so the
-// lanes of a SIMD group stay busy. Each shadow ray is traced in one loop with the next
+// `accumulate`. Each invocation traces a run of batch slots claimed from a shared counter
+// (passes.wgsl `claim_slots`), starting the next as soon as one ends (path regeneration, Novák
+// et al. 2010), so the lanes of a SIMD group stay busy. Each shadow ray is traced in one loop with the next
 // extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so is the image,
 // bit for bit (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
-fn megakernel(
-    @builtin(global_invocation_id) gid: vec3u,
-    @builtin(num_workgroups) groups: vec3u,
-    @builtin(local_invocation_index) lane: u32,
-) {
-    let stride = groups.x * WORKGROUP;
-    var p = gid.x;
+fn megakernel(@builtin(local_invocation_index) lane: u32) {
+    let run = claim_slots();
+    var p = run.x;
     var rays = 0u;
     var shadow_traced = 0u;
-    if p < batch.batch_size {
+    if p < run.y {
         var path = start_path(p);
         // The shadow ray of the last shade, traced with the next extension ray (`trace_pair`).
         // A path that ended with one still to trace waits in `done` for it while the
@@ -57,7 +53,7 @@ fn megakernel(
                 done_p = p;
                 done_pixel = path.pixel;
                 done_radiance = path.radiance;
-                if next_slot(&p, stride) {
+                if next_slot(&p, run.y) {
                     path = start_path(p);
                 } else {
                     live = false;

@@ -4,10 +4,6 @@
 // connection is traced and splatted where it is made (INLINE_CONNECTIONS). Same arithmetic as
 // the wavefront (camera_path.wgsl), so the same bits (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
-fn megakernel_camera(
-    @builtin(global_invocation_id) gid: vec3u,
-    @builtin(num_workgroups) groups: vec3u,
-    @builtin(local_invocation_index) lane: u32,
-) {
-    trace_subpaths(true, gid, groups, lane);
+fn megakernel_camera(@builtin(local_invocation_index) lane: u32) {
+    trace_subpaths(true, lane);
 }

@@ -5,10 +5,6 @@
 // (light_path.wgsl); the splats are integer sums, so the image is the same bits
 // (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
-fn megakernel_light(
-    @builtin(global_invocation_id) gid: vec3u,
-    @builtin(num_workgroups) groups: vec3u,
-    @builtin(local_invocation_index) lane: u32,
-) {
-    trace_subpaths(false, gid, groups, lane);
+fn megakernel_light(@builtin(local_invocation_index) lane: u32) {
+    trace_subpaths(false, lane);
 }

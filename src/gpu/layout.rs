@@ -303,7 +303,9 @@ pub struct FilmPixel {
 pub const MISS: u32 = u32::MAX;
 pub const NO_LIGHT: u32 = u32::MAX;
 pub const WORKGROUP: u32 = 64;
-pub const Q_COUNT: usize = 4;
+pub const Q_COUNT: usize = 5;
+/// The megakernels' slot counter (shaders/types.wgsl `Q_SLOTS`), cleared before each of them.
+pub const Q_SLOTS: usize = 4;
 pub const S_COUNT: usize = 12;
 pub const S_TRAVERSALS: usize = 8;
 pub const S_NODE_VISITS: usize = 9;

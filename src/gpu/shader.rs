@@ -26,6 +26,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "alpha",
     "alpha_none",
     "passes",
+    "slots",
     "largest_sample",
     "rng",
     "math",

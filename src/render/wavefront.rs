@@ -42,8 +42,9 @@ const LIGHT_SUBPATHS: [&str; 4] = ["megakernel_light", "generate_light", "shade_
 /// The smallest image `Kernel::Auto` traces with the megakernel.
 const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 
-/// Paths each megakernel invocation traces one after the other: enough that the spread of their
-/// summed lengths, which the SIMD group waits for, is small against the sum.
+/// Slots in one megakernel invocation's run (shaders/types.wgsl `MEGAKERNEL_PATHS`), claimed from
+/// a counter (passes.wgsl `claim_slots`); twice the runs a batch needs are dispatched, so that
+/// either of a CPU adapter's threads can take them all.
 const MEGAKERNEL_PATHS: u32 = 32;
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
@@ -316,7 +317,7 @@ impl Renderer {
                 mods.push("bindings_control");
             }
             mods.extend(&feature_modules);
-            mods.extend(["passes", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
+            mods.extend(["passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
             if bidirectional {
                 mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
             } else {
@@ -528,7 +529,9 @@ impl Renderer {
         [megakernel, generate, shade, shadow]: [&'static str; 4],
     ) {
         if self.megakernel {
-            let invocations = size.div_ceil(MEGAKERNEL_PATHS);
+            // The slot counter starts at 0 for each megakernel.
+            enc.clear_buffer(&self.counters, (layout::Q_SLOTS * 4) as u64, Some(4));
+            let invocations = 2 * size.div_ceil(MEGAKERNEL_PATHS);
             self.stage(enc, megakernel, 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
             return;
         }
