@@ -4,9 +4,9 @@
 // the SIMD lanes with a bounds check per word, and the wavefront moves about 70 words of path,
 // hit and shadow-ray state per bounce through storage; here a finished path stores 4 words for
 // `accumulate`. Each invocation traces a run of batch slots claimed from a shared counter
-// (passes.wgsl `claim_slots`), starting the next as soon as one ends (path regeneration, Novák
-// et al. 2010), so the lanes of a SIMD group stay busy. Each shadow ray is traced in one loop with the next
-// extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so is the image,
+// (slots.wgsl `claim_slots`), starting the next as soon as one ends (path regeneration, Novák
+// et al. 2010), so the lanes of a SIMD group stay busy. Each shadow ray is traced in one loop
+// with the next extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so is the image,
 // bit for bit (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
 fn megakernel(@builtin(local_invocation_index) lane: u32) {

@@ -43,7 +43,7 @@ const LIGHT_SUBPATHS: [&str; 4] = ["megakernel_light", "generate_light", "shade_
 const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 
 /// Slots in one megakernel invocation's run (shaders/types.wgsl `MEGAKERNEL_PATHS`), claimed from
-/// a counter (passes.wgsl `claim_slots`); twice the runs a batch needs are dispatched, so that
+/// a counter (slots.wgsl `claim_slots`); twice the runs a batch needs are dispatched, so that
 /// either of a CPU adapter's threads can take them all.
 const MEGAKERNEL_PATHS: u32 = 32;
 
