@@ -6,8 +6,8 @@
 // `accumulate`. Each invocation traces a run of batch slots claimed from a shared counter
 // (slots.wgsl `claim_slots`), starting the next as soon as one ends (path regeneration, Novák
 // et al. 2010), so the lanes of a SIMD group stay busy. Each shadow ray is traced in one loop
-// with the next extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so is the image,
-// bit for bit (tests/megakernel.rs).
+// with the next extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so
+// is the image, bit for bit (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
 fn megakernel(@builtin(local_invocation_index) lane: u32) {
     let run = claim_slots();
