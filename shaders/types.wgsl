@@ -269,7 +269,7 @@ const Q_RAYS_NEXT: u32 = 1u;   // continuation rays pushed by shade
 const Q_SHADOW_NEXT: u32 = 2u; // shadow rays pushed by shade
 const Q_SHADOW: u32 = 3u;      // shadow rays to trace this bounce
 const Q_SLOTS: u32 = 4u;       // the megakernels' next batch slot (slots.wgsl `claim_slots`)
-// Slots in one megakernel invocation's run (src/render/wavefront.rs MEGAKERNEL_PATHS).
+// Slots in one megakernel invocation's run (src/gpu/layout.rs MEGAKERNEL_PATHS).
 const MEGAKERNEL_PATHS: u32 = 32u;
 const Q_COUNT: u32 = 5u;
 // Pixels of one light vertex cache group (src/render/wavefront.rs CACHE_GROUP; shade_camera).

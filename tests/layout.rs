@@ -99,6 +99,10 @@ fn shared_constants_match() {
     assert_eq!(value("WORKGROUP"), layout::WORKGROUP as u64);
     assert_eq!(value("CACHE_GROUP"), duality::render::CACHE_GROUP as u64);
     assert_eq!(1u64 << value("DATA_ROW_SHIFT"), duality::render::DATA_ROW as u64);
+    assert_eq!(value("MEGAKERNEL_PATHS"), layout::MEGAKERNEL_PATHS as u64);
+    for (name, v) in [("Q_SLOTS", layout::Q_SLOTS), ("Q_COUNT", layout::Q_COUNT)] {
+        assert_eq!(value(name), v as u64, "{name}");
+    }
     for (name, v) in [("S_TRAVERSALS", layout::S_TRAVERSALS), ("S_NODE_VISITS", layout::S_NODE_VISITS), ("S_TRI_TESTS", layout::S_TRI_TESTS), ("S_MAX_SAMPLE", layout::S_MAX_SAMPLE), ("S_COUNT", layout::S_COUNT)] {
         assert_eq!(value(name), v as u64, "{name}");
     }

@@ -107,7 +107,8 @@ trait Binary {
     /// The measure by which the collapse opens children: their surface area (halved; same
     /// order).
     fn half_area(&self, k: Self::K) -> f32 {
-        half_area(self.info(k).lo, self.info(k).hi)
+        let n = self.info(k);
+        half_area(n.lo, n.hi)
     }
     /// An interior node's two children.
     fn open(&mut self, k: Self::K) -> (Self::K, Self::K);

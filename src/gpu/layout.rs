@@ -306,6 +306,9 @@ pub const WORKGROUP: u32 = 64;
 pub const Q_COUNT: usize = 5;
 /// The megakernels' slot counter (shaders/types.wgsl `Q_SLOTS`), cleared before each of them.
 pub const Q_SLOTS: usize = 4;
+/// Slots in one megakernel invocation's run (shaders/types.wgsl `MEGAKERNEL_PATHS`), claimed from
+/// the slot counter (shaders/slots.wgsl `claim_slots`).
+pub const MEGAKERNEL_PATHS: u32 = 32;
 pub const S_COUNT: usize = 12;
 pub const S_TRAVERSALS: usize = 8;
 pub const S_NODE_VISITS: usize = 9;

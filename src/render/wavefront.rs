@@ -42,10 +42,6 @@ const LIGHT_SUBPATHS: [&str; 4] = ["megakernel_light", "generate_light", "shade_
 /// The smallest image `Kernel::Auto` traces with the megakernel.
 const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 
-/// Slots in one megakernel invocation's run (shaders/types.wgsl `MEGAKERNEL_PATHS`), claimed from
-/// a counter (slots.wgsl `claim_slots`); twice the runs a batch needs are dispatched, so that
-/// either of a CPU adapter's threads can take them all.
-const MEGAKERNEL_PATHS: u32 = 32;
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
 fn stage_list(integrator: Integrator, megakernel: bool) -> Vec<(&'static str, bool)> {
@@ -531,7 +527,9 @@ impl Renderer {
         if self.megakernel {
             // The slot counter starts at 0 for each megakernel.
             enc.clear_buffer(&self.counters, (layout::Q_SLOTS * 4) as u64, Some(4));
-            let invocations = 2 * size.div_ceil(MEGAKERNEL_PATHS);
+            // Twice the runs a batch needs, so that either of a CPU adapter's threads can take
+            // them all (slots.wgsl `claim_slots`).
+            let invocations = 2 * size.div_ceil(layout::MEGAKERNEL_PATHS);
             self.stage(enc, megakernel, 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
             return;
         }
