@@ -1,5 +1,6 @@
 //! The megakernels (one loop per invocation over its subpaths' bounces, the subpath in
-//! registers, connections traced where they are made: the default on CPU adapters) run the
+//! registers, connections traced where they are made: on CPU adapters the default for path
+//! tracing and light subpaths, `Kernel::Mixed` for BDPT's camera subpaths) run the
 //! wavefront's arithmetic (shaders/path.wgsl, light_path.wgsl, camera_path.wgsl) in another
 //! order of dispatches: every integrator must give bitwise the same image and trace the same rays,
 //! on scenes with glass, textures and an environment map, for whole-image batches and for
@@ -19,12 +20,19 @@ fn assert_same(scene: &str, runs: &[(Integrator, Connections, Option<u32>)]) {
     for &(integrator, connections, batch_size) in runs {
         let s = RenderSettings { width: 40, height: 32, integrator, connections, max_depth: 8, seed: 3, batch_size, ..Default::default() };
         let (wave, ws) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Wavefront, ..s.clone() }, 3);
-        let (mega, ms) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Megakernel, ..s }, 3);
+        let (mega, ms) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Megakernel, ..s.clone() }, 3);
         let what = format!("{}: {integrator} ({connections}), batch {batch_size:?}", scene.path.display());
         common::assert_finite(&mega, &ms);
         assert!(mega.mean().iter().any(|p| p.max_element() > 0.0), "{what}: black image");
         assert!(bits(&wave) == bits(&mega), "{what}: megakernel and wavefront differ");
         assert_eq!((ws.rays, ws.shadow_rays), (ms.rays, ms.shadow_rays), "{what}: not the same rays");
+        if integrator.bidirectional_camera() {
+            // Light subpaths by the megakernel, camera subpaths by the wavefront (BDPT's `auto` on
+            // CPU adapters): the light vertices the camera pass reads are the same.
+            let (mixed, xs) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Mixed, ..s }, 3);
+            assert!(bits(&wave) == bits(&mixed), "{what}: mixed kernels and wavefront differ");
+            assert_eq!((ws.rays, ws.shadow_rays), (xs.rays, xs.shadow_rays), "{what}: mixed kernels: not the same rays");
+        }
     }
 }
 

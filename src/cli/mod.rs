@@ -79,9 +79,10 @@ pub struct SettingsArgs {
     #[arg(long, value_enum, default_value_t = Connections::Paired)]
     pub connections: Connections,
     /// How subpaths are dispatched: `wavefront` (a dispatch per stage and bounce, per-stage GPU
-    /// times), `megakernel` (one loop per invocation, the subpath in registers) or `auto` (path
-    /// tracing's megakernel on CPU adapters such as lavapipe for images of 64² pixels and up, the
-    /// wavefront otherwise). Same image either way.
+    /// times), `megakernel` (one loop per invocation, the subpath in registers), `mixed` (light
+    /// subpaths by the megakernel, camera subpaths by the wavefront) or `auto` (on CPU adapters
+    /// such as lavapipe, for images of 64² pixels and up, the megakernel for path tracing and
+    /// light tracing, `mixed` for BDPT; the wavefront otherwise). Same image either way.
     #[arg(long, value_enum, default_value_t = Kernel::Auto)]
     pub kernel: Kernel,
     /// Vertex merging's initial radius in scene units (vcm, ppm) [default: 0.003 × the radius
@@ -540,7 +541,7 @@ fn bench(a: BenchArgs, integrator_given: bool) -> Result<()> {
             a.spp,
             settings.max_depth,
             r.batch_size,
-            if r.megakernel { "megakernel" } else { "wavefront" }
+            r.kernel_name()
         );
         println!("wall time      {wall:.3} s");
         println!("paths/s        {} (one camera and/or light path per pixel sample)", si(pixels * a.spp as f64 / wall));

@@ -122,17 +122,22 @@ pub fn strategy_of(k: u32, depth: u32) -> Strategy {
     Strategy { s, t: d + 2 - s, merge: false }
 }
 
-/// How path tracing's bounces are dispatched.
+/// How subpaths' bounces are dispatched, per subpath pass (camera paths, light subpaths).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Kernel {
-    /// Path tracing's megakernel on CPU adapters (lavapipe) for images of 64² pixels and up,
-    /// else the wavefront (where each measured faster).
+    /// On CPU adapters (lavapipe), for images of 64² pixels and up, the megakernel for path
+    /// tracing's paths and for light tracing's and BDPT's light subpaths, the wavefront for
+    /// BDPT's camera subpaths and for VCM and PPM; the wavefront everywhere else (where each
+    /// measured faster).
     Auto,
     /// One dispatch per stage and bounce (generate, intersect, shade, advance, shadow), the state
     /// in storage between them: what a GPU wants, and per-stage GPU times.
     Wavefront,
     /// One loop per invocation over its subpaths' bounces, the subpath in registers.
     Megakernel,
+    /// Light subpaths by the megakernel, camera subpaths (and path tracing's paths) by the
+    /// wavefront.
+    Mixed,
 }
 
 /// How BDPT's camera vertices find light vertices to connect to (s ≥ 2).

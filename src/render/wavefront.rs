@@ -43,34 +43,26 @@ const LIGHT_SUBPATHS: [&str; 4] = ["megakernel_light", "generate_light", "shade_
 const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 
 
-/// The stages each integrator runs, and whether a stage writes indirect dispatch sizes.
-fn stage_list(integrator: Integrator, megakernel: bool) -> Vec<(&'static str, bool)> {
-    // With megakernels: each subpath pass is one stage.
-    const BDPT_MEGAKERNEL: [(&str, bool); 4] = [("megakernel_light", false), ("cache_light_vertices", false), ("megakernel_camera", false), ("splat", false)];
-    const BDPT: [(&str, bool); 9] = [
-        ("generate_light", true),
-        ("intersect", false),
-        ("shade_light", false),
-        ("advance", true),
-        ("connect", false),
-        ("cache_light_vertices", false),
-        ("generate_camera", true),
-        ("shade_camera", false),
-        ("splat", false),
-    ];
-    // VCM and PPM: BDPT's stages, the light vertices sorted into the hash grid before the camera
-    // subpaths start.
+/// The stages each integrator runs, and whether a stage writes indirect dispatch sizes: each
+/// subpath pass as one megakernel stage or as the wavefront's stages.
+fn stage_list(integrator: Integrator, light_megakernel: bool, camera_megakernel: bool) -> Vec<(&'static str, bool)> {
+    const PT: [(&str, bool); 5] = [("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false)];
+    const LIGHT: [(&str, bool); 5] = [("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false)];
+    const CAMERA: [(&str, bool); 5] = [("generate_camera", true), ("intersect", false), ("shade_camera", false), ("advance", true), ("connect", false)];
+    // VCM and PPM: the light vertices sorted into the hash grid before the camera subpaths start.
     const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
-    match integrator {
-        Integrator::Pt if megakernel => vec![("megakernel", false), ("accumulate", false)],
-        Integrator::Pt => vec![("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false), ("accumulate", false)],
-        Integrator::Lt if megakernel => vec![("megakernel_light", false), ("splat", false)],
-        Integrator::Lt => vec![("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false), ("splat", false)],
-        Integrator::Bdpt if megakernel => BDPT_MEGAKERNEL.to_vec(),
-        Integrator::Vcm | Integrator::Ppm if megakernel => [&BDPT_MEGAKERNEL[..2], &GRID[..], &BDPT_MEGAKERNEL[2..]].concat(),
-        Integrator::Bdpt => BDPT.to_vec(),
-        Integrator::Vcm | Integrator::Ppm => [&BDPT[..6], &GRID[..], &BDPT[6..]].concat(),
-    }
+    let pass = |mega: bool, name: &'static str, stages: &[(&'static str, bool)]| if mega { vec![(name, false)] } else { stages.to_vec() };
+    let light = pass(light_megakernel, "megakernel_light", &LIGHT);
+    let camera = pass(camera_megakernel, "megakernel_camera", &CAMERA);
+    let mut list = match integrator {
+        Integrator::Pt => [pass(camera_megakernel, "megakernel", &PT), vec![("accumulate", false)]].concat(),
+        Integrator::Lt => [light, vec![("splat", false)]].concat(),
+        Integrator::Bdpt => [light, vec![("cache_light_vertices", false)], camera, vec![("splat", false)]].concat(),
+        Integrator::Vcm | Integrator::Ppm => [light, vec![("cache_light_vertices", false)], GRID.to_vec(), camera, vec![("splat", false)]].concat(),
+    };
+    let mut seen = std::collections::HashSet::new();
+    list.retain(|(name, _)| seen.insert(*name));
+    list
 }
 
 /// Buckets of vertex merging's hash grid for a batch of `b` light subpaths: a power of two near
@@ -85,8 +77,10 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pub scene: SceneGpu,
     pub settings: RenderSettings,
-    /// Subpaths are traced by megakernels (the settings' `Kernel`, resolved for this adapter).
-    pub megakernel: bool,
+    /// Light subpaths, and camera subpaths (path tracing's paths), are traced by megakernels
+    /// (the settings' `Kernel`, resolved for this adapter and integrator).
+    pub light_megakernel: bool,
+    pub camera_megakernel: bool,
     pub camera: Camera,
     pub batch_size: u32,
     pipelines: HashMap<&'static str, (wgpu::ComputePipeline, bool)>,
@@ -148,15 +142,19 @@ impl Renderer {
         }
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
-        let megakernel = match settings.kernel {
-            // Where it measured faster (docs/performance.md, session 9): path tracing on a CPU
-            // adapter, images of 64² pixels and up. Below that a batch is many passes of few
-            // pixels and the wavefront was faster (1.3–2.2× at 24×18); light tracing and BDPT's
-            // megakernels won on the Cornell boxes and lost on the mirror caustic (point light,
-            // glass, metal: LT 1.3×, BDPT 4–7× slower).
-            Kernel::Auto => gpu.info.device_type == wgpu::DeviceType::Cpu && integrator == Integrator::Pt && pixels >= MEGAKERNEL_MIN_PIXELS,
-            Kernel::Wavefront => false,
-            Kernel::Megakernel => true,
+        // Where each measured faster (docs/performance.md, sessions 9 and 13): on a CPU adapter,
+        // images of 64² pixels and up, the megakernel for path tracing's paths and for light
+        // tracing's and BDPT's light subpaths, the wavefront for BDPT's camera subpaths (their
+        // megakernel traces each connection inside the loop over light vertices, most lanes
+        // idle) and for VCM and PPM (no gain measured). Below 64² a batch is many passes of few
+        // pixels and the wavefront was faster (1.3–2.2× at 24×18). On GPUs queues keep the SIMD
+        // lanes coherent and a megakernel's registers cost occupancy.
+        let cpu_auto = gpu.info.device_type == wgpu::DeviceType::Cpu && pixels >= MEGAKERNEL_MIN_PIXELS;
+        let (light_megakernel, camera_megakernel) = match settings.kernel {
+            Kernel::Auto => (cpu_auto && !integrator.merges(), cpu_auto && integrator == Integrator::Pt),
+            Kernel::Wavefront => (false, false),
+            Kernel::Megakernel => (true, true),
+            Kernel::Mixed => (true, false),
         };
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
         // m ≥ 1 with k + m ≤ D; merged (VCM, PPM) with those with k + m ≤ D + 1.
@@ -305,7 +303,6 @@ impl Renderer {
         overrides.push(("VERTEX_CONNECTION", if integrator == Integrator::Ppm { 0.0 } else { 1.0 }));
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
-        overrides.push(("INLINE_CONNECTIONS", if megakernel && bidirectional { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
             let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
@@ -322,7 +319,11 @@ impl Renderer {
             let path = format!("stages/{name}");
             mods.push(&path);
             let src = shader::compose(&mods);
-            let constants = shader::declared_overrides(&src, &overrides);
+            let mut constants = shader::declared_overrides(&src, &overrides);
+            if bidirectional {
+                // Light and camera megakernels trace their connections where they are made.
+                constants.push(("INLINE_CONNECTIONS", if name.starts_with("megakernel") { 1.0 } else { 0.0 }));
+            }
             gpu.checked(&format!("building stage '{name}'"), || {
                 let module = shader::create_module(&device, name, &src, gpu.shader_checks());
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
@@ -365,7 +366,7 @@ impl Renderer {
             None
         };
         let mut pipelines = HashMap::new();
-        for (name, control) in stage_list(integrator, megakernel) {
+        for (name, control) in stage_list(integrator, light_megakernel, camera_megakernel) {
             if name == "cache_light_vertices" && !cache {
                 continue; // only the stages the settings need
             }
@@ -409,7 +410,8 @@ impl Renderer {
             merge_r0: settings.radius.unwrap_or(DEFAULT_RADIUS_FACTOR * scene.scene_radius),
             scene,
             settings,
-            megakernel,
+            light_megakernel,
+            camera_megakernel,
             camera,
             batch_size,
             pipelines,
@@ -433,6 +435,19 @@ impl Renderer {
         };
         r.write_globals(globals);
         Ok(r)
+    }
+
+    /// How this renderer dispatches its subpath passes, for reports.
+    pub fn kernel_name(&self) -> &'static str {
+        let name = |mega: bool| if mega { "megakernel" } else { "wavefront" };
+        let (light, camera) = (self.light_megakernel, self.camera_megakernel);
+        match self.settings.integrator {
+            Integrator::Pt => name(camera),
+            Integrator::Lt => name(light),
+            _ if light == camera => name(light),
+            _ if light => "mixed: light megakernel, camera wavefront",
+            _ => "mixed: light wavefront, camera megakernel",
+        }
     }
 
     fn write_globals(&mut self, g: Globals) {
@@ -491,12 +506,12 @@ impl Renderer {
         let groups = size.div_ceil(WORKGROUP);
         match self.settings.integrator {
             Integrator::Pt => {
-                self.subpaths(enc, pending, params_offset, size, ["megakernel", "generate", "shade", "shadow"]);
+                self.subpaths(enc, pending, params_offset, size, self.camera_megakernel, ["megakernel", "generate", "shade", "shadow"]);
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
             }
-            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, LIGHT_SUBPATHS),
+            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, self.light_megakernel, LIGHT_SUBPATHS),
             Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => {
-                self.subpaths(enc, pending, params_offset, size, LIGHT_SUBPATHS);
+                self.subpaths(enc, pending, params_offset, size, self.light_megakernel, LIGHT_SUBPATHS);
                 if self.pipelines.contains_key("cache_light_vertices") {
                     self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
                 }
@@ -506,7 +521,7 @@ impl Renderer {
                     self.stage(enc, "grid_scatter", 0, params_offset, Dispatch::Direct(groups));
                     self.stage(enc, "grid_sort", 0, params_offset, Dispatch::Direct(self.globals.merge_cells.div_ceil(WORKGROUP)));
                 }
-                self.subpaths(enc, pending, params_offset, size, ["megakernel_camera", "generate_camera", "shade_camera", "connect"]);
+                self.subpaths(enc, pending, params_offset, size, self.camera_megakernel, ["megakernel_camera", "generate_camera", "shade_camera", "connect"]);
             }
         }
     }
@@ -522,9 +537,10 @@ impl Renderer {
         pending: &mut Vec<(u32, BatchParams)>,
         params_offset: u32,
         size: u32,
+        mega: bool,
         [megakernel, generate, shade, shadow]: [&'static str; 4],
     ) {
-        if self.megakernel {
+        if mega {
             // The slot counter starts at 0 for each megakernel.
             enc.clear_buffer(&self.counters, (layout::Q_SLOTS * 4) as u64, Some(4));
             // Twice the runs a batch needs, so that either of a CPU adapter's threads can take
