@@ -174,7 +174,8 @@ pub struct RenderSettings {
     pub mis: MisHeuristic,
     /// BDPT's connections: paired light subpaths or the light vertex cache.
     pub connections: Connections,
-    /// Wavefront or megakernel (`Kernel::Auto`: by the adapter's kind).
+    /// Wavefront, megakernel or mixed, per subpath pass (`Kernel::Auto`: by the adapter's kind, the
+    /// image size and the integrator).
     pub kernel: Kernel,
     /// Build pipelines for every feature instead of the scene's own (for measuring what
     /// specialisation buys).
