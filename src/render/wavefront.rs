@@ -35,27 +35,45 @@ pub const CACHE_GROUP: u32 = 4096;
 /// long under Russian roulette, and every encoded bounce costs four dispatches even when empty.
 const BOUNCES_PER_CHECK: usize = 8;
 
-/// Light subpaths' stages (light tracing, and the first pass of BDPT, VCM, PPM): the megakernel,
-/// then the wavefront's generate, shade and connection stages.
-const LIGHT_SUBPATHS: [&str; 4] = ["megakernel_light", "generate_light", "shade_light", "connect"];
+/// A subpath pass's stages: its megakernel, or the wavefront's generate, then per bounce
+/// intersect, shade, advance and the shade's shadow or connection rays.
+struct SubpathPass {
+    megakernel: &'static str,
+    generate: &'static str,
+    shade: &'static str,
+    shadow: &'static str,
+}
+
+impl SubpathPass {
+    /// Its stages as one kernel or the other, and whether each writes indirect dispatch sizes.
+    fn stages(&self, megakernel: bool) -> Vec<(&'static str, bool)> {
+        if megakernel {
+            return vec![(self.megakernel, false)];
+        }
+        vec![(self.generate, true), ("intersect", false), (self.shade, false), ("advance", true), (self.shadow, false)]
+    }
+}
+
+/// Path tracing's paths.
+const PT_PATHS: SubpathPass = SubpathPass { megakernel: "megakernel", generate: "generate", shade: "shade", shadow: "shadow" };
+/// Light subpaths (light tracing, and the first pass of BDPT, VCM, PPM).
+const LIGHT_SUBPATHS: SubpathPass = SubpathPass { megakernel: "megakernel_light", generate: "generate_light", shade: "shade_light", shadow: "connect" };
+/// BDPT's (VCM's, PPM's) camera subpaths.
+const CAMERA_SUBPATHS: SubpathPass = SubpathPass { megakernel: "megakernel_camera", generate: "generate_camera", shade: "shade_camera", shadow: "connect" };
 
 /// The smallest image `Kernel::Auto` traces with the megakernel.
 const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 
 
 /// The stages each integrator runs, and whether a stage writes indirect dispatch sizes: each
-/// subpath pass as one megakernel stage or as the wavefront's stages.
-fn stage_list(integrator: Integrator, light_megakernel: bool, camera_megakernel: bool) -> Vec<(&'static str, bool)> {
-    const PT: [(&str, bool); 5] = [("generate", true), ("intersect", false), ("shade", false), ("advance", true), ("shadow", false)];
-    const LIGHT: [(&str, bool); 5] = [("generate_light", true), ("intersect", false), ("shade_light", false), ("advance", true), ("connect", false)];
-    const CAMERA: [(&str, bool); 5] = [("generate_camera", true), ("intersect", false), ("shade_camera", false), ("advance", true), ("connect", false)];
+/// subpath pass as its megakernel or as the wavefront's stages, as `kernel` (resolved) says.
+fn stage_list(integrator: Integrator, kernel: Kernel) -> Vec<(&'static str, bool)> {
     // VCM and PPM: the light vertices sorted into the hash grid before the camera subpaths start.
     const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
-    let pass = |mega: bool, name: &'static str, stages: &[(&'static str, bool)]| if mega { vec![(name, false)] } else { stages.to_vec() };
-    let light = pass(light_megakernel, "megakernel_light", &LIGHT);
-    let camera = pass(camera_megakernel, "megakernel_camera", &CAMERA);
+    let light = LIGHT_SUBPATHS.stages(light_megakernel(kernel));
+    let camera = CAMERA_SUBPATHS.stages(camera_megakernel(kernel));
     let mut list = match integrator {
-        Integrator::Pt => [pass(camera_megakernel, "megakernel", &PT), vec![("accumulate", false)]].concat(),
+        Integrator::Pt => [PT_PATHS.stages(camera_megakernel(kernel)), vec![("accumulate", false)]].concat(),
         Integrator::Lt => [light, vec![("splat", false)]].concat(),
         Integrator::Bdpt => [light, vec![("cache_light_vertices", false)], camera, vec![("splat", false)]].concat(),
         Integrator::Vcm | Integrator::Ppm => [light, vec![("cache_light_vertices", false)], GRID.to_vec(), camera, vec![("splat", false)]].concat(),
@@ -63,6 +81,16 @@ fn stage_list(integrator: Integrator, light_megakernel: bool, camera_megakernel:
     let mut seen = std::collections::HashSet::new();
     list.retain(|(name, _)| seen.insert(*name));
     list
+}
+
+/// Light subpaths by the megakernel (`kernel` resolved: never `Auto`).
+fn light_megakernel(kernel: Kernel) -> bool {
+    matches!(kernel, Kernel::Megakernel | Kernel::Mixed)
+}
+
+/// Camera subpaths (path tracing's paths) by the megakernel.
+fn camera_megakernel(kernel: Kernel) -> bool {
+    kernel == Kernel::Megakernel
 }
 
 /// Buckets of vertex merging's hash grid for a batch of `b` light subpaths: a power of two near
@@ -77,10 +105,9 @@ pub struct Renderer {
     queue: wgpu::Queue,
     pub scene: SceneGpu,
     pub settings: RenderSettings,
-    /// Light subpaths, and camera subpaths (path tracing's paths), are traced by megakernels
-    /// (the settings' `Kernel`, resolved for this adapter and integrator).
-    pub light_megakernel: bool,
-    pub camera_megakernel: bool,
+    /// How the subpath passes are dispatched: the settings' `Kernel`, resolved for this adapter,
+    /// image and integrator (never `Auto`).
+    pub kernel: Kernel,
     pub camera: Camera,
     pub batch_size: u32,
     pipelines: HashMap<&'static str, (wgpu::ComputePipeline, bool)>,
@@ -150,11 +177,11 @@ impl Renderer {
         // pixels and the wavefront was faster (1.3–2.2× at 24×18). On GPUs queues keep the SIMD
         // lanes coherent and a megakernel's registers cost occupancy.
         let cpu_auto = gpu.info.device_type == wgpu::DeviceType::Cpu && pixels >= MEGAKERNEL_MIN_PIXELS;
-        let (light_megakernel, camera_megakernel) = match settings.kernel {
-            Kernel::Auto => (cpu_auto && !integrator.merges(), cpu_auto && integrator == Integrator::Pt),
-            Kernel::Wavefront => (false, false),
-            Kernel::Megakernel => (true, true),
-            Kernel::Mixed => (true, false),
+        let kernel = match settings.kernel {
+            Kernel::Auto if !cpu_auto || integrator.merges() => Kernel::Wavefront,
+            Kernel::Auto if integrator == Integrator::Bdpt => Kernel::Mixed,
+            Kernel::Auto => Kernel::Megakernel,
+            k => k,
         };
         // Light vertices kept per light subpath (BDPT): vertex k is connected to camera vertices
         // m ≥ 1 with k + m ≤ D; merged (VCM, PPM) with those with k + m ≤ D + 1.
@@ -366,7 +393,7 @@ impl Renderer {
             None
         };
         let mut pipelines = HashMap::new();
-        for (name, control) in stage_list(integrator, light_megakernel, camera_megakernel) {
+        for (name, control) in stage_list(integrator, kernel) {
             if name == "cache_light_vertices" && !cache {
                 continue; // only the stages the settings need
             }
@@ -410,8 +437,7 @@ impl Renderer {
             merge_r0: settings.radius.unwrap_or(DEFAULT_RADIUS_FACTOR * scene.scene_radius),
             scene,
             settings,
-            light_megakernel,
-            camera_megakernel,
+            kernel,
             camera,
             batch_size,
             pipelines,
@@ -440,13 +466,11 @@ impl Renderer {
     /// How this renderer dispatches its subpath passes, for reports.
     pub fn kernel_name(&self) -> &'static str {
         let name = |mega: bool| if mega { "megakernel" } else { "wavefront" };
-        let (light, camera) = (self.light_megakernel, self.camera_megakernel);
-        match self.settings.integrator {
-            Integrator::Pt => name(camera),
-            Integrator::Lt => name(light),
-            _ if light == camera => name(light),
-            _ if light => "mixed: light megakernel, camera wavefront",
-            _ => "mixed: light wavefront, camera megakernel",
+        match (self.settings.integrator, self.kernel) {
+            (Integrator::Pt, k) => name(camera_megakernel(k)),
+            (Integrator::Lt, k) => name(light_megakernel(k)),
+            (_, Kernel::Mixed) => "mixed: light megakernel, camera wavefront",
+            (_, k) => name(k == Kernel::Megakernel),
         }
     }
 
@@ -506,12 +530,12 @@ impl Renderer {
         let groups = size.div_ceil(WORKGROUP);
         match self.settings.integrator {
             Integrator::Pt => {
-                self.subpaths(enc, pending, params_offset, size, self.camera_megakernel, ["megakernel", "generate", "shade", "shadow"]);
+                self.subpaths(enc, pending, params_offset, size, &PT_PATHS, camera_megakernel(self.kernel));
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
             }
-            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, self.light_megakernel, LIGHT_SUBPATHS),
+            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_megakernel(self.kernel)),
             Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => {
-                self.subpaths(enc, pending, params_offset, size, self.light_megakernel, LIGHT_SUBPATHS);
+                self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_megakernel(self.kernel));
                 if self.pipelines.contains_key("cache_light_vertices") {
                     self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
                 }
@@ -521,7 +545,7 @@ impl Renderer {
                     self.stage(enc, "grid_scatter", 0, params_offset, Dispatch::Direct(groups));
                     self.stage(enc, "grid_sort", 0, params_offset, Dispatch::Direct(self.globals.merge_cells.div_ceil(WORKGROUP)));
                 }
-                self.subpaths(enc, pending, params_offset, size, self.camera_megakernel, ["megakernel_camera", "generate_camera", "shade_camera", "connect"]);
+                self.subpaths(enc, pending, params_offset, size, &CAMERA_SUBPATHS, camera_megakernel(self.kernel));
             }
         }
     }
@@ -537,19 +561,19 @@ impl Renderer {
         pending: &mut Vec<(u32, BatchParams)>,
         params_offset: u32,
         size: u32,
-        mega: bool,
-        [megakernel, generate, shade, shadow]: [&'static str; 4],
+        pass: &SubpathPass,
+        megakernel: bool,
     ) {
-        if mega {
+        if megakernel {
             // The slot counter starts at 0 for each megakernel.
             enc.clear_buffer(&self.counters, (layout::Q_SLOTS * 4) as u64, Some(4));
             // Twice the runs a batch needs, so that either of a CPU adapter's threads can take
             // them all (slots.wgsl `claim_slots`).
             let invocations = 2 * size.div_ceil(layout::MEGAKERNEL_PATHS);
-            self.stage(enc, megakernel, 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
+            self.stage(enc, pass.megakernel, 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
             return;
         }
-        self.stage(enc, generate, 0, params_offset, Dispatch::Direct(size.div_ceil(WORKGROUP)));
+        self.stage(enc, pass.generate, 0, params_offset, Dispatch::Direct(size.div_ceil(WORKGROUP)));
         for bounce in 0..=self.settings.max_depth as usize {
             if bounce > 0 && bounce % BOUNCES_PER_CHECK == 0 {
                 let done = std::mem::replace(enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
@@ -560,9 +584,9 @@ impl Renderer {
             }
             let parity = bounce % 2;
             self.stage(enc, "intersect", parity, params_offset, Dispatch::Indirect(0));
-            self.stage(enc, shade, parity, params_offset, Dispatch::Indirect(0));
+            self.stage(enc, pass.shade, parity, params_offset, Dispatch::Indirect(0));
             self.stage(enc, "advance", parity, params_offset, Dispatch::Direct(1));
-            self.stage(enc, shadow, parity, params_offset, Dispatch::Indirect(12));
+            self.stage(enc, pass.shadow, parity, params_offset, Dispatch::Indirect(12));
         }
     }
 
