@@ -1,11 +1,12 @@
-//! Binned SAH build (Wald 2007): 16 bins per axis, all three axes binned in one pass, and a full
-//! sweep along one axis for nodes of ≤ 32; large nodes binned in parallel chunks and split as
-//! rayon tasks. The binary tree is not stored: `wide` assembles the GPU's 4-wide tree from the
+//! Binned SAH build (Wald 2007): all three axes binned in one pass (16 bins, 8 below 256
+//! primitives), and a full sweep along one axis for nodes of ≤ 32; large nodes binned in
+//! parallel chunks and split as rayon tasks. The binary tree is not stored: `wide` assembles the GPU's 4-wide tree from the
 //! splits as they are made.
 //! Built for speed on few cores: 32-byte primitive references (the index rides in the bounds'
 //! fourth lane, as in Embree's PrimRef), bins indexed from the doubled centroid with one clamp
 //! and one vector truncation, both sides' bounds taken from the bins (the partition gathers only
-//! centroid bounds), splits of nodes of ≥ 1024 chosen from a sample, pairs split without bins,
+//! centroid bounds), splits of nodes of ≥ 1024 chosen from a sample, bins filled in two
+//! interleaved sets (no chain of stores through one bin), pairs split without bins,
 //! small subtrees split into a per-thread scratch of compact nodes and collapsed from there
 //! while in cache, the large buffers on huge pages (`memory`), and the references' and the
 //! arena's pages reused for the wide tree and the reordered triangles: fresh memory costs as
@@ -19,8 +20,12 @@ use rayon::prelude::*;
 use std::time::Instant;
 
 const BINS: usize = 16;
+/// Nodes of fewer than `FEW_BINS_BELOW` primitives are binned in `FEW_BINS` per axis: clearing,
+/// merging and sweeping bins, not the primitives, dominated their split.
+const FEW_BINS: usize = 8;
+const FEW_BINS_BELOW: usize = 256;
 /// Nodes up to this size are swept rather than binned (`split_sweep`): most nodes of a deep tree
-/// are small, and clearing and sweeping 3 × 16 bins, not the primitives, dominated their build.
+/// are small, and clearing and sweeping bins, not the primitives, dominated their build.
 const SWEEP_MAX: usize = 32;
 const MAX_LEAF: usize = 8;
 /// Nodes at least this large are split as rayon tasks before the wide tree is assembled over
@@ -33,6 +38,9 @@ pub(super) const PARALLEL_THRESHOLD: usize = 4096;
 /// bounds itself.
 const SAMPLED: usize = 1 << 10;
 const SAMPLE_STRIDE: usize = 4;
+/// Nodes with at least this many primitives sample every `SPARSE_STRIDE`th (at least 4096).
+const SPARSE: usize = 1 << 16;
+const SPARSE_STRIDE: usize = 16;
 /// Nodes with at least this many primitives are binned in parallel chunks.
 const PARALLEL_BINNING: usize = 1 << 16;
 /// Scene indices up to 0x6000_0000 stay normal floats (exponent field 0x20..0xDF) with this bias.
@@ -128,25 +136,33 @@ impl Binner {
     }
     /// The test "binned at or below `bin` on `axis`" (`bin` < the last) for the partition.
     fn plane(&self, axis: usize, bin: usize) -> Plane {
-        Plane { binner: *self, end: Vec4::splat((bin + 1) as f32), lane: 1 << axis }
+        Plane { axis, lo2: lane(&self.lo2, axis), scale: lane(&self.scale, axis), end: (bin + 1) as f32 }
     }
 }
 
 /// A split plane as a bin boundary: the same as `bins(p)[axis] <= bin`, without the clamp (NaN
-/// compares false and goes left), on whole vectors with the axis picked by a mask bit, which
-/// costs less than extracting one lane by a run-time index.
+/// compares false and goes left), in scalars loaded straight from the primitive.
 #[derive(Clone, Copy)]
 struct Plane {
-    binner: Binner,
-    end: Vec4,
-    lane: u32,
+    axis: usize,
+    lo2: f32,
+    scale: f32,
+    end: f32,
 }
 
 impl Plane {
     #[inline(always)]
     fn left(&self, p: &Prim) -> bool {
-        self.binner.position(p).cmpge(self.end).bitmask() & self.lane == 0
+        let c = lane(&p.bounds.lo, self.axis) + lane(&p.bounds.hi, self.axis);
+        !((c - self.lo2) * self.scale >= self.end)
     }
+}
+
+/// One lane of a vector in memory, by a run-time index (a load, not a shuffle).
+#[inline(always)]
+fn lane(v: &Vec4, axis: usize) -> f32 {
+    let a: &[f32; 4] = v.as_ref();
+    a[axis & 3]
 }
 
 /// Truncation toward zero of values in [0, 2^31).
@@ -375,30 +391,41 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
     if n <= SWEEP_MAX {
         return split_sweep(prims, bounds, cbounds);
     }
-    let binner = Binner::new(cbounds, BINS);
     let parted = if n >= SAMPLED {
-        best_split::<BINS>(prims, SAMPLE_STRIDE, &binner, cbounds, bounds.area()).and_then(|b| {
+        let binner = Binner::new(cbounds, BINS);
+        let stride = if n >= SPARSE { SPARSE_STRIDE } else { SAMPLE_STRIDE };
+        best_split::<BINS>(prims, stride, &binner, cbounds, bounds.area()).and_then(|b| {
             let (mid, l, r) = partition_with::<true>(prims, &binner, b.axis, b.bin);
             (mid != 0 && mid != n).then_some((mid, l, r))
         })
+    } else if n < FEW_BINS_BELOW {
+        binned::<FEW_BINS>(prims, bounds, cbounds)?
     } else {
-        match best_split::<BINS>(prims, 1, &binner, cbounds, bounds.area()) {
-            Some(b) => {
-                if n <= MAX_LEAF && b.cost >= INTERSECTION_COST * n as f32 {
-                    return None;
-                }
-                let (mid, lcb, rcb) = partition(prims, &binner, b.axis, b.bin);
-                (mid != 0 && mid != n).then_some((mid, (b.left, lcb), (b.right, rcb)))
-            }
-            None if n <= MAX_LEAF => return None,
-            None => None,
-        }
+        binned::<BINS>(prims, bounds, cbounds)?
     };
     // All centroids coincide (or one side came out empty): split by count so leaves stay small.
     Some(parted.unwrap_or_else(|| {
         let (l, r) = prims.split_at(n / 2);
         (n / 2, extent(l), extent(r))
     }))
+}
+
+/// A node split from all its primitives binned in `B` bins per axis: `None` for a leaf,
+/// `Some(None)` where binning finds no split.
+fn binned<const B: usize>(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Option<Split> {
+    let n = prims.len();
+    let binner = Binner::new(cbounds, B);
+    match best_split::<B>(prims, 1, &binner, cbounds, bounds.area()) {
+        Some(b) => {
+            if n <= MAX_LEAF && b.cost >= INTERSECTION_COST * n as f32 {
+                return None;
+            }
+            let (mid, lcb, rcb) = partition(prims, &binner, b.axis, b.bin);
+            Some((mid != 0 && mid != n).then_some((mid, (b.left, lcb), (b.right, rcb))))
+        }
+        None if n <= MAX_LEAF => None,
+        None => Some(None),
+    }
 }
 
 /// Small nodes: the full sweep SAH (MacDonald & Booth 1990) along the centroids' longest axis, as
@@ -415,22 +442,33 @@ fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
     } else {
         2
     };
-    // The keys extracted once (a lane picked at run time costs a trip through memory); NaN keys
-    // compare false and stay where they are.
-    let mut keys = [0f32; SWEEP_MAX];
-    for (k, p) in keys.iter_mut().zip(prims.iter()) {
-        *k = p.centroid2().to_array()[axis];
+    // Sorted as (order-preserving key bits, index) pairs in one u64 each, then the primitives
+    // gathered once: moving 32-byte primitives in the insertion sort cost more than the sweep.
+    // NaN keys sort to one end (where does not matter, only that it is fixed).
+    let mut keys = [0u64; SWEEP_MAX];
+    for (i, (k, p)) in keys.iter_mut().zip(prims.iter()).enumerate() {
+        let b = p.centroid2().to_array()[axis].to_bits();
+        let ordered = if b >> 31 == 1 { !b } else { b | 0x8000_0000 };
+        *k = (ordered as u64) << 32 | i as u64;
     }
+    let keys = &mut keys[..n];
     for i in 1..n {
-        let (p, key) = (prims[i], keys[i]);
+        let key = keys[i];
         let mut j = i;
         while j > 0 && keys[j - 1] > key {
-            prims[j] = prims[j - 1];
             keys[j] = keys[j - 1];
             j -= 1;
         }
-        prims[j] = p;
         keys[j] = key;
+    }
+    let mut sorted = [std::mem::MaybeUninit::<Prim>::uninit(); SWEEP_MAX];
+    for (s, &k) in sorted.iter_mut().zip(keys.iter()) {
+        s.write(prims[k as u32 as usize]);
+    }
+    // An element-wise copy: `copy_from_slice` of a run this short is a call into memcpy.
+    for (p, s) in prims.iter_mut().zip(sorted.iter()) {
+        // SAFETY: the first n entries were written above, and prims has n.
+        *p = unsafe { s.assume_init() };
     }
     let mut right_area = [0f32; SWEEP_MAX];
     let mut acc = Aabb::EMPTY;
@@ -500,14 +538,18 @@ impl<const B: usize> Bins<B> {
             self.count[axis][k[axis]] += 1;
         }
     }
-    /// Bins every `stride`th primitive of a run on all three axes in one pass over them.
+    /// Bins every `stride`th primitive of a run on all three axes in one pass over them, the
+    /// even ones and the odd ones into two sets merged at the end (so that runs of neighbours in one bin do not chain
+    /// each bin's update on the store before it).
     fn fill(mut self, prims: &[Prim], stride: usize, binner: &Binner) -> Self {
-        if stride == 1 {
-            prims.iter().for_each(|p| self.add(p, binner));
-        } else {
-            prims.iter().step_by(stride).for_each(|p| self.add(p, binner));
+        let mut odd = Bins::new();
+        let mut pairs = prims.chunks_exact(2 * stride);
+        for pair in &mut pairs {
+            self.add(&pair[0], binner);
+            odd.add(&pair[stride], binner);
         }
-        self
+        pairs.remainder().iter().step_by(stride).for_each(|p| self.add(p, binner));
+        self.merge(odd)
     }
     fn merge(mut self, b: Self) -> Self {
         for axis in 0..3 {
@@ -555,40 +597,56 @@ fn best_split<const B: usize>(
         if !(extent[axis] > 0.0) {
             continue;
         }
-        let (bins, counts) = (&all.bounds[axis], &all.count[axis]);
-        // Sweep from the right to get areas and counts of every right side.
-        let mut right_area = [0f32; B];
-        let mut right_count = [0u32; B];
-        let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
-        for i in (1..B).rev() {
-            acc.grow(&bins[i]);
-            cnt += counts[i];
-            right_area[i] = acc.area();
-            right_count[i] = cnt;
-        }
-        let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
-        for i in 0..B - 1 {
-            acc.grow(&bins[i]);
-            cnt += counts[i];
-            if cnt == 0 || right_count[i + 1] == 0 {
-                continue;
-            }
-            let cost = TRAVERSAL_COST
-                + INTERSECTION_COST
-                    * (cnt as f32 * acc.area() + right_count[i + 1] as f32 * right_area[i + 1])
-                    / parent_area.max(f32::MIN_POSITIVE);
+        if let Some((bin, cost)) = sweep_bins(&all.bounds[axis], &all.count[axis], parent_area) {
             if best.is_none_or(|b| cost < b.2) {
-                best = Some((axis, i, cost));
+                best = Some((axis, bin, cost));
             }
         }
     }
     let (axis, bin, cost) = best?;
+    Some(best_of(&all.bounds[axis], axis, bin, cost))
+}
+
+/// The cheapest split between bins of one axis: the last bin of its left side and its SAH cost
+/// (None where all primitives share one bin).
+fn sweep_bins<const B: usize>(bins: &[Aabb; B], counts: &[u32; B], parent_area: f32) -> Option<(usize, f32)> {
+    // Sweep from the right to get areas and counts of every right side.
+    let mut right_area = [0f32; B];
+    let mut right_count = [0u32; B];
+    let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
+    for i in (1..B).rev() {
+        acc.grow(&bins[i]);
+        cnt += counts[i];
+        right_area[i] = acc.area();
+        right_count[i] = cnt;
+    }
+    let mut best: Option<(usize, f32)> = None;
+    let (mut acc, mut cnt) = (Aabb::EMPTY, 0);
+    for i in 0..B - 1 {
+        acc.grow(&bins[i]);
+        cnt += counts[i];
+        if cnt == 0 || right_count[i + 1] == 0 {
+            continue;
+        }
+        let cost = TRAVERSAL_COST
+            + INTERSECTION_COST
+                * (cnt as f32 * acc.area() + right_count[i + 1] as f32 * right_area[i + 1])
+                / parent_area.max(f32::MIN_POSITIVE);
+        if best.is_none_or(|b| cost < b.1) {
+            best = Some((i, cost));
+        }
+    }
+    best
+}
+
+/// The split after `bin` on `axis`, with both sides' bounds the unions of their bins (exactly
+/// the unions of their primitives).
+fn best_of(bins: &[Aabb], axis: usize, bin: usize, cost: f32) -> BestSplit {
     let union = |bins: &[Aabb]| bins.iter().fold(Aabb::EMPTY, |mut a, b| {
         a.grow(b);
         a
     });
-    let bins = &all.bounds[axis];
-    Some(BestSplit { axis, bin, cost, left: union(&bins[..=bin]), right: union(&bins[bin + 1..]) })
+    BestSplit { axis, bin, cost, left: union(&bins[..=bin]), right: union(&bins[bin + 1..]) }
 }
 
 /// Two-sided in-place partition (Hoare): primitives binned at or below `bin` on `axis` go left.
