@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Equal-time peer benchmark: Duality against Mitsuba 3 (llvm_ad_rgb, its `path` integrator) on
-the same glTF scene, the same machine, the same seconds. Run through docs/peer_bench.sh, which
+"""Equal-time peer benchmark: Duality against Mitsuba 3 (llvm_ad_rgb: its `path` integrator, and its
+`ptracer`, the particle tracer that is light tracing's like-for-like peer) on the same glTF
+scene, the same machine, the same seconds. Run through docs/peer_bench.sh, which
 installs what this needs.
 
 The glTF is translated for Mitsuba exactly as shared/scene-semantics.md reads it, for the subset
@@ -167,14 +168,15 @@ def read_exr(mi, p):
     return np.array(mi.Bitmap(p).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32))[:, :, :3].astype(np.float64)
 
 
-def mitsuba_for(mi, scene, seconds, seed, chunk=32):
+def mitsuba_for(mi, scene, seconds, seed, chunk=32, integrator=None):
     """Renders chunks of `chunk` spp (different seeds) until `seconds` are spent, as Duality's
     --time does; the first chunk compiles Mitsuba's kernel and is not counted (nor is it in
-    Duality, whose timer starts after its pipelines are built)."""
-    mi.render(scene, spp=chunk, seed=seed + 10**6)
+    Duality, whose timer starts after its pipelines are built). `integrator`: the scene's
+    (`path`) when None."""
+    mi.render(scene, integrator=integrator, spp=chunk, seed=seed + 10**6)
     acc, n, t0 = None, 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
-        img = np.array(mi.render(scene, spp=chunk, seed=seed + n), dtype=np.float64)[:, :, :3]
+        img = np.array(mi.render(scene, integrator=integrator, spp=chunk, seed=seed + n), dtype=np.float64)[:, :, :3]
         acc = img if acc is None else acc + img
         n += 1
     return acc / n, n * chunk, time.perf_counter() - t0
@@ -190,6 +192,8 @@ def main():
     ap.add_argument("--max-depth", type=int, default=32)
     ap.add_argument("--reference-factor", type=float, default=8, help="reference time = factor × seconds (two halves)")
     ap.add_argument("--integrators", default="pt,bdpt")
+    ap.add_argument("--mitsuba-integrators", default="path,ptracer",
+                    help="Mitsuba's integrators to time (path first: the reference and the × Mitsuba column use it)")
     a = ap.parse_args()
 
     import mitsuba as mi
@@ -199,7 +203,10 @@ def main():
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
     print(f"machine     {cpu}, {os.cpu_count()} cores")
     print(f"scene       {a.scene}, {a.width}×{a.height}, max depth {a.max_depth}, {a.seconds:g} s each")
-    print(f"mitsuba     {mi.__version__} ({mi.variant()}, path integrator)")
+    mitsuba_integrators = a.mitsuba_integrators.split(",")
+    if mitsuba_integrators[0] != "path":
+        sys.exit("error: --mitsuba-integrators must start with path (the reference is rendered with it)")
+    print(f"mitsuba     {mi.__version__} ({mi.variant()}; {', '.join(mitsuba_integrators)})")
 
     half = a.reference_factor * a.seconds / 2
     ref_a, spp_a, _ = mitsuba_for(mi, scene, half, 101)
@@ -209,8 +216,10 @@ def main():
     print(f"reference   Mitsuba, {spp_a + spp_b} spp in two halves; its own relMSE ≈ {ref_noise:.3g} (subtracted below)")
 
     rows = []
-    img, spp, secs = mitsuba_for(mi, scene, a.seconds, 303)
-    rows.append(("mitsuba path", spp, secs, rel_mse(img, ref) - ref_noise))
+    for name in mitsuba_integrators:
+        integrator = None if name == "path" else mi.load_dict({"type": name, "max_depth": a.max_depth + 1})
+        img, spp, secs = mitsuba_for(mi, scene, a.seconds, 303, integrator=integrator)
+        rows.append((f"mitsuba {name}", spp, secs, rel_mse(img, ref) - ref_noise))
     with tempfile.TemporaryDirectory() as tmp:
         for integ in a.integrators.split(","):
             out = os.path.join(tmp, f"{integ}.exr")
@@ -225,12 +234,20 @@ def main():
             spp, secs = int(m.group(1)), float(m.group(2))
             rows.append((f"duality {integ}", spp, secs, rel_mse(read_exr(mi, out), ref) - ref_noise))
     mit = rows[0][3]
+    errs = dict((name, err) for name, _, _, err in rows)
+    # Like for like: light tracing against Mitsuba's particle tracer, the rest against its path
+    # tracer (Mitsuba 3 has no bidirectional integrator).
+    peer = {"duality lt": "mitsuba ptracer"}
     print()
-    print(f"{'renderer':<14} {'spp':>7} {'seconds':>8} {'paths/s':>10} {'relMSE':>10} {'× Mitsuba':>10}")
+    print(f"{'renderer':<16} {'spp':>7} {'seconds':>8} {'paths/s':>10} {'relMSE':>10} {'× Mitsuba':>10} {'× like':>8}")
     for name, spp, secs, err in rows:
         pps = px * spp / secs if spp else float("nan")
-        print(f"{name:<14} {spp if spp else '?':>7} {secs:>8.2f} {pps / 1e3:>9.0f}k {err:>10.3g} {err / mit:>10.2f}")
-    print("(relMSE ∝ 1/time for unbiased renderers: the last column is also the time ratio to equal error)")
+        like = errs.get(peer.get(name, "mitsuba path")) if name.startswith("duality") else None
+        like = f"{err / like:>8.2f}" if like else f"{'':>8}"
+        print(f"{name:<16} {spp if spp else '?':>7} {secs:>8.2f} {pps / 1e3:>9.0f}k {err:>10.3g} {err / mit:>10.2f} {like}")
+    print("(relMSE ∝ 1/time for unbiased renderers: the ratios are also time ratios to equal error. × Mitsuba:")
+    print(" against its path tracer; × like: light tracing against its particle tracer, the rest against")
+    print(" its path tracer)")
 
 
 if __name__ == "__main__":
