@@ -5,12 +5,6 @@ override INLINE_CONNECTIONS: bool = false;
 // it has traced.
 var<private> inline_lane: u32;
 var<private> inline_connections: u32;
-// The megakernel's last connection ray, not yet traced: the loop traces it with its next
-// extension ray (`trace_pair`, as path tracing's megakernel does with its shadow rays), so
-// that an invocation whose ray ends early goes on to the other instead of idling through a
-// second traversal loop under a mask.
-var<private> pending: ConnectionRay;
-var<private> has_pending: bool;
 
 // Connection rays of light tracing and BDPT: queued by the shade stages, traced by `connect`.
 fn push_connection(r: ConnectionRay) {
@@ -21,10 +15,10 @@ fn push_connection(r: ConnectionRay) {
         return;
     }
     if INLINE_CONNECTIONS {
-        // One is held at a time: an earlier one still waiting is traced on its own now.
-        flush_pending();
-        pending = r;
-        has_pending = true;
+        inline_connections += 1u;
+        if trace(r.origin, r.dir, r.t_max, true, inline_lane).tri == MISS {
+            splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
+        }
         return;
     }
     let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
@@ -33,22 +27,6 @@ fn push_connection(r: ConnectionRay) {
         return;
     }
     shadow_rays[k] = r;
-}
-
-// Traces the pending connection ray on its own, if there is one.
-fn flush_pending() {
-    if has_pending {
-        resolve_pending(trace(pending.origin, pending.dir, pending.t_max, true, inline_lane).tri != MISS);
-    }
-}
-
-// The pending connection ray is traced: splatted unless occluded.
-fn resolve_pending(occluded: bool) {
-    has_pending = false;
-    inline_connections += 1u;
-    if !occluded {
-        splat_contribution(pending.pixel, pending.contrib, pending.strategy & 0xffffu, pending.strategy >> 16u, pending.mis_weight);
-    }
 }
 
 // Unnormalised direction from p (offset off its surface) to q (offset off its own): t in (0, 1).

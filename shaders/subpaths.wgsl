@@ -1,6 +1,5 @@
 // The light and camera megakernels' loop (BDPT, VCM, PPM; light tracing): `camera` is a
-// constant at each entry point, so each pipeline keeps only its own branch. Each vertex's last
-// connection ray is traced with the next extension ray (connection.wgsl `pending`).
+// constant at each entry point, so each pipeline keeps only its own branch.
 fn trace_subpaths(camera: bool, lane: u32) {
     inline_lane = lane;
     let run = claim_slots();
@@ -9,12 +8,7 @@ fn trace_subpaths(camera: bool, lane: u32) {
     if p < run.y {
         var path = start_subpath(camera, p);
         loop {
-            // The extension ray, and the connection ray the last vertex made (`pending`).
-            let pair = trace_pair(path.origin, path.dir, F32_MAX, pending.origin, pending.dir, select(0.0, pending.t_max, has_pending), lane);
-            let hit = pair.hit;
-            if has_pending {
-                resolve_pending(pair.occluded);
-            }
+            let hit = trace(path.origin, path.dir, F32_MAX, false, lane);
             rays += 1u;
             var alive = false;
             if camera {
@@ -29,7 +23,6 @@ fn trace_subpaths(camera: bool, lane: u32) {
                 path = start_subpath(camera, p);
             }
         }
-        flush_pending();
     }
     count_rays(rays, inline_connections);
 }
