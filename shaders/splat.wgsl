@@ -10,6 +10,10 @@
 
 const TWO32: f32 = 4294967296.0;
 
+// Whether strategy images are kept (`--strategies`): without them their splats are compiled
+// out (globals.strategy_depth is then u32::MAX, which every depth test would pass).
+override STRATEGY_IMAGES: bool = false;
+
 const ACC_SPLAT: u32 = 0u;
 const ACC_STRATEGY: u32 = 1u;
 
@@ -20,7 +24,8 @@ fn acc_add(acc: u32, i: u32, v: u32) -> u32 {
     return atomicAdd(&strategy_accum[i], v);
 }
 
-fn fixed_add(acc: u32, base: u32, v: f32) {
+// key: the dither's hash key of this pixel channel (splat_rgb).
+fn fixed_add(acc: u32, base: u32, key: u32, v: f32) {
     if !(v > 0.0) {
         return;
     }
@@ -30,9 +35,6 @@ fn fixed_add(acc: u32, base: u32, v: f32) {
         return;
     }
     let hi = floor(x / TWO32);
-    // The dither hashes the value, pixel and channel, never the pass layer (base / 6 / W·H) the
-    // batch size decides: the same contribution rounds alike in any batch.
-    let key = ((base / 6u) % (globals.width * globals.height)) * 6u + base % 6u + acc * 0x9e3779b9u;
     let u = f32(pcg_hash(bitcast<u32>(x) ^ pcg_hash(key)) >> 8u) * (1.0 / 16777216.0);
     let f = x - hi * TWO32;
     // Above 2^24 units f is an integer already (and f + u could round up).
@@ -52,9 +54,13 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
         atomicAdd(&stats[S_NONFINITE], 1u);
         return;
     }
-    fixed_add(acc, 6u * slot, c.x);
-    fixed_add(acc, 6u * slot + 2u, c.y);
-    fixed_add(acc, 6u * slot + 4u, c.z);
+    // The dither hashes the value, pixel and channel, never the pass layer (slot / W·H) the
+    // batch size decides: the same contribution rounds alike in any batch. One integer division
+    // per splat, not per channel (a CPU adapter divides lane by lane).
+    let key = (slot % (globals.width * globals.height)) * 6u + acc * 0x9e3779b9u;
+    fixed_add(acc, 6u * slot, key, c.x);
+    fixed_add(acc, 6u * slot + 2u, key + 2u, c.y);
+    fixed_add(acc, 6u * slot + 4u, key + 4u, c.z);
 }
 
 // Connection strategy images kept: Σ_{d ≤ depth} (d + 2).
@@ -131,7 +137,7 @@ fn splat_strategy(slot: u32, c: vec3f, k: u32, w: f32) {
 // A contribution of connection strategy (s, t) with MIS weight w to splat slot `slot`.
 fn splat_contribution(slot: u32, c: vec3f, s: u32, t: u32, w: f32) {
     splat_rgb(ACC_SPLAT, slot, c);
-    if s + t >= 2u && s + t - 2u <= globals.strategy_depth {
+    if STRATEGY_IMAGES && s + t >= 2u && s + t - 2u <= globals.strategy_depth {
         splat_strategy(slot, c, strategy_index(s, t), w);
     }
 }
@@ -139,7 +145,7 @@ fn splat_contribution(slot: u32, c: vec3f, s: u32, t: u32, w: f32) {
 // A contribution of merge strategy (s, t) (merging.wgsl).
 fn splat_merge(slot: u32, c: vec3f, s: u32, t: u32, w: f32) {
     splat_rgb(ACC_SPLAT, slot, c);
-    if s + t - 2u <= globals.strategy_depth {
+    if STRATEGY_IMAGES && s + t - 2u <= globals.strategy_depth {
         splat_strategy(slot, c, merge_index(s, t), w);
     }
 }

@@ -329,6 +329,7 @@ impl Renderer {
         overrides.push(("VERTEX_MERGING", if integrator.merges() { 1.0 } else { 0.0 }));
         overrides.push(("VERTEX_CONNECTION", if integrator == Integrator::Ppm { 0.0 } else { 1.0 }));
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
+        overrides.push(("STRATEGY_IMAGES", if strategy_images > 0 { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
