@@ -108,3 +108,30 @@ fn partial_passes_equal_whole_passes() {
         assert!(bits(&whole.film().unwrap()) == bits(&parts.film().unwrap()), "{integrator}: partial passes changed the image");
     }
 }
+
+/// Vertex merging's iteration is its batch (the batch's light vertices, radius and grid), and
+/// `render` sizes its calls by elapsed time: so VCM and PPM batches hold one pass at most, and
+/// 8 samples asked for at once or one at a time give the same bits (they once batched up to 256
+/// passes, and the image depended on the machine's speed).
+#[test]
+fn merging_does_not_depend_on_how_samples_are_asked_for() {
+    use duality::render::{Integrator, Renderer};
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    let bits = |f: &duality::film::Film| f.sum.iter().flat_map(|v| v.to_array()).map(f32::to_bits).collect::<Vec<_>>();
+    for integrator in [Integrator::Vcm, Integrator::Ppm] {
+        let s = RenderSettings { integrator, max_depth: 6, ..settings(4, None) };
+        let mut at_once = Renderer::new(&gpu, &scene, s.clone()).unwrap();
+        at_once.render_samples(8);
+        at_once.wait().unwrap();
+        let mut in_chunks = Renderer::new(&gpu, &scene, s).unwrap();
+        for n in [1, 3, 4] {
+            in_chunks.render_samples(n);
+            in_chunks.wait().unwrap();
+        }
+        let (a, b) = (at_once.film().unwrap(), in_chunks.film().unwrap());
+        common::assert_finite(&a, &at_once.stats().unwrap());
+        assert!(a.mean().iter().any(|p| p.max_element() > 0.0), "{integrator}: a black image");
+        assert!(bits(&a) == bits(&b), "{integrator}: the image depends on how its samples were asked for");
+    }
+}

@@ -215,7 +215,11 @@ impl Renderer {
         // Small images carry several whole passes per batch (enough paths to keep the device
         // busy); large ones split a pass into batches.
         let wanted = settings.batch_size.map(|b| b as u64).unwrap_or(pixels.max(PATHS_IN_FLIGHT)).max(1).min(device_cap);
-        let max_passes = if wanted >= 2 * pixels { (wanted / pixels).min(MAX_PASSES_PER_BATCH) } else { 1 };
+        // Vertex merging's iteration is the batch (its light vertices, radius and grid), so VCM and
+        // PPM batches hold one pass at most: the batches then follow from the image and the
+        // device alone, never from how many samples a call asks for (`render` sizes its calls by
+        // elapsed time, which made the image depend on the machine's speed).
+        let max_passes = if wanted >= 2 * pixels && !integrator.merges() { (wanted / pixels).min(MAX_PASSES_PER_BATCH) } else { 1 };
         let mut batch_size = if max_passes > 1 { max_passes * pixels } else { wanted.min(pixels) };
         let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
         if cache && batch_size < pixels {
