@@ -370,6 +370,46 @@ fn bsdf_pdf_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     return select(0.0, p, p < F32_MAX);
 }
 
+// f·|cos θ_s| of (wo → wi) with the solid-angle densities of sampling wi from wo (pdf_dir) and
+// wo from wi (pdf_rev) in one call, as SmallVCM's BSDF::Evaluate: every connection and light
+// sample needs all three. Reflection-only kinds share one frame and side test; a transmission
+// event sees the surface from the other side, so glass takes its reverse density from bsdf_pdf_1.
+struct BsdfEval {
+    f: vec3f,
+    pdf_dir: f32,
+    pdf_rev: f32,
+}
+
+fn bsdf_evaluate_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> BsdfEval {
+    var e = BsdfEval(vec3f(0.0), 0.0, 0.0);
+    let frame = shading_frame(wo, ng, ns);
+    let lo = wo * frame;
+    let li = wi * frame;
+    if !sides_ok(m, wo, wi, ng, lo, li) {
+        return e;
+    }
+    if m.kind == MAT_LAMBERTIAN {
+        e = BsdfEval(m.base_color * INV_PI * li.z, li.z * INV_PI, lo.z * INV_PI);
+    } else if HAS_PBR && m.kind == MAT_PBR {
+        e = BsdfEval(pbr_eval(m, lo, li), pbr_pdf(m, lo, li), pbr_pdf(m, li, lo));
+    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
+        if m.alpha >= DELTA_ALPHA {
+            e = BsdfEval(dielectric_eval(m, lo, li, eta_seen_from(m, wo, ng), importance) * abs(li.z), dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng)), bsdf_pdf_1(m, wi, wo, ng, ns));
+        }
+    } else if HAS_THIN && m.kind == MAT_THIN {
+        if m.alpha >= DELTA_ALPHA {
+            e = BsdfEval(thin_eval(m, lo, li) * abs(li.z), thin_pdf(m, lo, li), bsdf_pdf_1(m, wi, wo, ng, ns));
+        }
+    }
+    if importance {
+        e.f *= shading_correction(wo, wi, ng, ns);
+    }
+    e.f = select(vec3f(0.0), e.f, is_finite3(e.f));
+    e.pdf_dir = select(0.0, e.pdf_dir, e.pdf_dir < F32_MAX);
+    e.pdf_rev = select(0.0, e.pdf_rev, e.pdf_rev < F32_MAX);
+    return e;
+}
+
 fn bsdf_sample_1(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importance: bool) -> BsdfSample {
     let frame = shading_frame(wo, ng, ns);
     let lo = wo * frame;
@@ -439,6 +479,16 @@ fn bsdf_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     }
     return m.transmission * bsdf_pdf_1(mix_part(m, true), wo, wi, ng, ns)
         + (1.0 - m.transmission) * bsdf_pdf_1(mix_part(m, false), wo, wi, ng, ns);
+}
+
+fn bsdf_evaluate(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> BsdfEval {
+    if !is_transmission_mix(m) {
+        return bsdf_evaluate_1(m, wo, wi, ng, ns, importance);
+    }
+    let g = bsdf_evaluate_1(mix_part(m, true), wo, wi, ng, ns, importance);
+    let b = bsdf_evaluate_1(mix_part(m, false), wo, wi, ng, ns, importance);
+    let t = m.transmission;
+    return BsdfEval(t * g.f + (1.0 - t) * b.f, t * g.pdf_dir + (1.0 - t) * b.pdf_dir, t * g.pdf_rev + (1.0 - t) * b.pdf_rev);
 }
 
 fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importance: bool) -> BsdfSample {

@@ -83,10 +83,11 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);
-            let f = bsdf_eval(m, wo, wi, si.ng, si.ns, false);
+            let e = bsdf_evaluate(m, wo, wi, si.ng, si.ns, false);
+            let f = e.f;
             if any(f > vec3f(0.0)) {
-                let bsdf_dir = bsdf_pdf(m, wo, wi, si.ng, si.ns);
-                let bsdf_rev = bsdf_pdf(m, wi, wo, si.ng, si.ns);
+                let bsdf_dir = e.pdf_dir;
+                let bsdf_rev = e.pdf_rev;
                 let cos_x = abs(dot(si.ng, wi));
                 var w_light = 0.0; // a delta light cannot be hit by BSDF sampling
                 if !ls.is_delta {
@@ -173,19 +174,21 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
         return;
     }
     let dir = d / sqrt(r2);
-    let f_c = bsdf_eval(m, wo, dir, si.ng, si.ns, false);
+    let e_c = bsdf_evaluate(m, wo, dir, si.ng, si.ns, false);
+    let f_c = e_c.f;
     if !any(f_c > vec3f(0.0)) {
         return;
     }
     let ml = material_at(load_material(lv.material), lv.tri, lv.b1, lv.b2);
-    let f_l = bsdf_eval(ml, lv.wo, -dir, lv.ng, lv.ns, true);
+    let e_l = bsdf_evaluate(ml, lv.wo, -dir, lv.ng, lv.ns, true);
+    let f_l = e_l.f;
     if !any(f_l > vec3f(0.0)) {
         return;
     }
-    let c_dir_a = bsdf_pdf(m, wo, dir, si.ng, si.ns) * abs(dot(lv.ng, dir)) / r2;
-    let l_dir_a = bsdf_pdf(ml, lv.wo, -dir, lv.ng, lv.ns) * abs(dot(si.ng, dir)) / r2;
-    let c_rev = bsdf_pdf(m, dir, wo, si.ng, si.ns);
-    let l_rev = bsdf_pdf(ml, -dir, lv.wo, lv.ng, lv.ns);
+    let c_dir_a = e_c.pdf_dir * abs(dot(lv.ng, dir)) / r2;
+    let l_dir_a = e_l.pdf_dir * abs(dot(si.ng, dir)) / r2;
+    let c_rev = e_c.pdf_rev;
+    let l_rev = e_l.pdf_rev;
     let w_light = mis(c_dir_a) * (mp.vm_weight + lv.dvcm + lv.dvc * mis(l_rev));
     let w_camera = mis(l_dir_a) * (mp.vm_weight + path.dvcm + path.dvc * mis(c_rev));
     let w = mis_weight(w_light, w_camera);

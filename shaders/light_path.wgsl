@@ -121,13 +121,14 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
         return;
     }
     let w_cam = to_cam / sqrt(r2);
-    let f = bsdf_eval(m, wo, w_cam, si.ng, si.ns, true);
+    let e = bsdf_evaluate(m, wo, w_cam, si.ng, si.ns, true);
+    let f = e.f;
     if !(max3(f) > 0.0) {
         return;
     }
     var w = 1.0;
     if BDPT {
-        let pdf_rev = bsdf_pdf(m, w_cam, wo, si.ng, si.ns);
+        let pdf_rev = e.pdf_rev;
         let camera_pdf_a = camera_pdf_w(ch.cos_theta) * abs(dot(si.ng, w_cam)) / r2;
         let w_light = mis(camera_pdf_a / globals.light_paths) * (merge_params().vm_weight + path.dvcm + path.dvc * mis(pdf_rev));
         w = mis_weight(w_light, 0.0);

@@ -72,14 +72,15 @@ fn merge_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f, t
             if !(cos_g > 0.0) {
                 continue;
             }
-            let f = bsdf_eval(m, wo, lv.wo, si.ng, si.ns, false) / cos_g;
+            let e = bsdf_evaluate(m, wo, lv.wo, si.ng, si.ns, false);
+            let f = e.f / cos_g;
             if !any(f > vec3f(0.0)) {
                 continue;
             }
             var w = 1.0;
             if !ppm() {
-                let pdf_dir = bsdf_pdf(m, wo, lv.wo, si.ng, si.ns);
-                let pdf_rev = bsdf_pdf(m, lv.wo, wo, si.ng, si.ns);
+                let pdf_dir = e.pdf_dir;
+                let pdf_rev = e.pdf_rev;
                 let w_light = lv.dvcm * mp.vc_weight + lv.dvm * mis(pdf_dir);
                 let w_camera = path.dvcm * mp.vc_weight + path.dvm * mis(pdf_rev);
                 w = mis_weight(w_light, w_camera);

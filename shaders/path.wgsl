@@ -71,11 +71,12 @@ fn shade_surface(path: ptr<function, PathState>, p: u32, hit: Hit, shadow: ptr<f
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);
-            let f = bsdf_eval(m, wo, wi, si.ng, si.ns, false);
+            let e = bsdf_evaluate(m, wo, wi, si.ng, si.ns, false);
+            let f = e.f;
             if any(f > vec3f(0.0)) {
                 var w = 1.0;
                 if !ls.is_delta {
-                    w = power_heuristic(ls.pdf, bsdf_pdf(m, wo, wi, si.ng, si.ns));
+                    w = power_heuristic(ls.pdf, e.pdf_dir);
                 }
                 let contrib = (*path).throughput * f * ls.li * (w / ls.pdf);
                 if is_finite3(contrib) {
