@@ -1,7 +1,8 @@
-// BSDFs of scene-semantics.md: eval, sample and pdf in both transport modes. Directions point
-// away from the surface; wo is toward the previous vertex of the subpath being extended, wi
-// toward the next. eval returns f·|cos θ_s| (shading normal) of the non-delta part; pdf is the
-// solid-angle density of sample() producing wi (lobe choice included), non-delta part only.
+// BSDFs of scene-semantics.md: evaluate, sample and pdf in both transport modes. Directions
+// point away from the surface; wo is toward the previous vertex of the subpath being extended,
+// wi toward the next. evaluate returns f·|cos θ_s| (shading normal) of the non-delta part with
+// both densities; pdf is the solid-angle density of sample() producing wi (lobe choice
+// included), non-delta part only.
 // A delta lobe is reached only through sample(), which flags it. Geometric-side checks keep
 // reflection on wo's side and transmission on the other (no light leaks through shading normals).
 // Importance transport (light subpaths) multiplies by Veach's adjoint correction for shading
@@ -319,33 +320,6 @@ fn sides_ok(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, lo: vec3f, li: vec3f) 
     return !transmit_g || m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN;
 }
 
-fn bsdf_eval_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
-    let frame = shading_frame(wo, ng, ns);
-    let lo = wo * frame; // transpose(frame) · wo
-    let li = wi * frame;
-    if !sides_ok(m, wo, wi, ng, lo, li) {
-        return vec3f(0.0);
-    }
-    var f = vec3f(0.0);
-    if m.kind == MAT_LAMBERTIAN {
-        f = m.base_color * INV_PI * li.z;
-    } else if HAS_PBR && m.kind == MAT_PBR {
-        f = pbr_eval(m, lo, li);
-    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
-        if m.alpha >= DELTA_ALPHA {
-            f = dielectric_eval(m, lo, li, eta_seen_from(m, wo, ng), importance) * abs(li.z);
-        }
-    } else if HAS_THIN && m.kind == MAT_THIN {
-        if m.alpha >= DELTA_ALPHA {
-            f = thin_eval(m, lo, li) * abs(li.z);
-        }
-    }
-    if importance {
-        f *= shading_correction(wo, wi, ng, ns);
-    }
-    return select(vec3f(0.0), f, is_finite3(f));
-}
-
 fn bsdf_pdf_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     let frame = shading_frame(wo, ng, ns);
     let lo = wo * frame;
@@ -394,7 +368,8 @@ fn bsdf_evaluate_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, impo
         e = BsdfEval(pbr_eval(m, lo, li), pbr_pdf(m, lo, li), pbr_pdf(m, li, lo));
     } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
         if m.alpha >= DELTA_ALPHA {
-            e = BsdfEval(dielectric_eval(m, lo, li, eta_seen_from(m, wo, ng), importance) * abs(li.z), dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng)), bsdf_pdf_1(m, wi, wo, ng, ns));
+            let eta = eta_seen_from(m, wo, ng);
+            e = BsdfEval(dielectric_eval(m, lo, li, eta, importance) * abs(li.z), dielectric_pdf(m, lo, li, eta), bsdf_pdf_1(m, wi, wo, ng, ns));
         }
     } else if HAS_THIN && m.kind == MAT_THIN {
         if m.alpha >= DELTA_ALPHA {
@@ -465,14 +440,6 @@ fn mix_part(m: Material, glass: bool) -> Material {
     return p;
 }
 
-fn bsdf_eval(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, importance: bool) -> vec3f {
-    if !is_transmission_mix(m) {
-        return bsdf_eval_1(m, wo, wi, ng, ns, importance);
-    }
-    return m.transmission * bsdf_eval_1(mix_part(m, true), wo, wi, ng, ns, importance)
-        + (1.0 - m.transmission) * bsdf_eval_1(mix_part(m, false), wo, wi, ng, ns, importance);
-}
-
 fn bsdf_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
     if !is_transmission_mix(m) {
         return bsdf_pdf_1(m, wo, wi, ng, ns);
@@ -506,8 +473,9 @@ fn bsdf_sample(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importanc
         s.pdf *= select(1.0 - w, w, glass);
         return s;
     }
-    let f = bsdf_eval(m, wo, s.wi, ng, ns, importance);
-    let pdf = bsdf_pdf(m, wo, s.wi, ng, ns);
+    let e = bsdf_evaluate(m, wo, s.wi, ng, ns, importance);
+    let f = e.f;
+    let pdf = e.pdf_dir;
     if !(pdf > 0.0) {
         return no_sample();
     }

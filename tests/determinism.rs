@@ -111,7 +111,7 @@ fn partial_passes_equal_whole_passes() {
 
 /// Vertex merging's iteration is its batch (the batch's light vertices, radius and grid), and
 /// `render` sizes its calls by elapsed time: so VCM and PPM batches hold one pass at most, and
-/// 8 samples asked for at once or one at a time give the same bits (they once batched up to 256
+/// 8 samples asked for at once or as 1 + 3 + 4 give the same bits (they once batched up to 256
 /// passes, and the image depended on the machine's speed).
 #[test]
 fn merging_does_not_depend_on_how_samples_are_asked_for() {

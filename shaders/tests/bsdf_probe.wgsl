@@ -45,7 +45,8 @@ fn bsdf_probe(@builtin(global_invocation_id) gid: vec3u) {
         r.weight = s.weight;
         r.flags = select(0u, 1u, s.ok) | select(0u, 2u, s.delta);
     }
-    r.f = bsdf_eval(m, q.wo, r.wi, q.ng, q.ns, imp);
-    r.pdf_eval = bsdf_pdf(m, q.wo, r.wi, q.ng, q.ns);
+    let e = bsdf_evaluate(m, q.wo, r.wi, q.ng, q.ns, imp);
+    r.f = e.f;
+    r.pdf_eval = e.pdf_dir;
     results[i] = r;
 }
