@@ -12,13 +12,14 @@
 
 // The camera subpath of batch slot i, with dVCM = N_L / p_camera and dVC = dVM = 0 [tech. rep.
 // (31)-(33)]: the camera pdf is per pixel sample, N_L light subpaths per pass (light tracing's
-// t = 1 splats them all into every pass).
+// t = 1 splats them all into every pass). dVCM is t = 1's term, relative to a connection
+// (mis.wgsl connection_density).
 fn start_camera_path(i: u32) -> SubpathState {
     let slot = batch.batch_start + i;
     var rng = 0u;
     let ray = camera_sample(slot, &rng);
     let pdf_w = camera_pdf_w(dot(ray.d, globals.cam_forward));
-    return SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w), 0.0, rng, SUBPATH_SPECULAR, 1.0, 0.0, 0u, 0u, 0u);
+    return SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w) / mis(connection_density()), 0.0, rng, SUBPATH_SPECULAR, 1.0, 0.0, 0u, 0u, 0u);
 }
 
 // The s = 0 weight: 1 when seen directly; PPM counts only all-specular camera paths (weight 1),
@@ -42,7 +43,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
         // no 1/r² for a light at infinity). Seen directly it has no other strategy: weight 1.
         if HAS_ENVIRONMENT && (*path).length - 1u <= globals.max_depth {
             let eh = env_hit((*path).dir);
-            let w = emitter_weight(*path, mis(eh.pdf_li) * (*path).dvcm + mis(eh.pdf_emit) * (*path).dvc);
+            let w = emitter_weight(*path, mis(eh.pdf_li) * (*path).dvcm + mis(connection_density()) * mis(eh.pdf_emit) * (*path).dvc);
             if w > 0.0 {
                 splat_contribution((*path).pixel, (*path).beta * eh.le * w, 0u, t, w);
             }
@@ -63,7 +64,8 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
         if any(le > vec3f(0.0)) {
             let direct_pdf_a = light.pmf / light.area;
             let emission_pdf_w = direct_pdf_a * pdf_le_dir_area(si.light, si.ng, wo);
-            let w = emitter_weight(*path, mis(direct_pdf_a) * (*path).dvcm + mis(emission_pdf_w) * (*path).dvc);
+            // dVC holds the connections' terms and t = 1's (mis.wgsl connection_density).
+            let w = emitter_weight(*path, mis(direct_pdf_a) * (*path).dvcm + mis(connection_density()) * mis(emission_pdf_w) * (*path).dvc);
             if w > 0.0 {
                 splat_contribution((*path).pixel, (*path).beta * le * w, 0u, t, w);
             }
@@ -93,7 +95,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
                 if !ls.is_delta {
                     w_light = mis(bsdf_dir / ls.pdf);
                 }
-                let w_camera = mis(ls.emit_pdf_w * cos_x / (ls.direct_pdf_w * ls.cos_l)) * (mp.vm_weight + (*path).dvcm + (*path).dvc * mis(bsdf_rev));
+                let w_camera = mis(connection_density()) * mis(ls.emit_pdf_w * cos_x / (ls.direct_pdf_w * ls.cos_l)) * (mp.vm_weight + (*path).dvcm + (*path).dvc * mis(bsdf_rev));
                 let w = mis_weight(w_light, w_camera);
                 let c = (*path).beta * f * ls.li * (w / ls.pdf);
                 var target_p = ls.p;
@@ -110,16 +112,17 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
     if VERTEX_CONNECTION && !delta {
         if LIGHT_VERTEX_CACHE {
             // Davidovič et al. 2014: N_c vertices drawn uniformly from the light vertices of the
-            // slot's cache group, N_c = |C| / N_L on average (rounded at random), so each light
-            // subpath is connected once in expectation, as with paired connections: the
-            // estimator and the MIS weights stay BDPT's own (the connection density N_c · N_L /
-            // |C| is 1). Groups are fixed blocks of pixels of one pass (cache_group), so the
-            // image does not depend on how the host cuts the work into batches.
+            // slot's cache group, N_c = n_c · |C| / N_L on average (rounded at random), so each
+            // light subpath is connected n_c times in expectation (n_c = 1: as often as with
+            // paired connections). Each connection counts 1 / n_c (connect_vertices) and the MIS
+            // weights give these strategies n_c samples (connection_density). Groups are fixed
+            // blocks of pixels of one pass (cache_group), so the image does not depend on how
+            // the host cuts the work into batches.
             let g = cache_group((*path).pixel);
             let first = vertex_offsets[g.x];
             let total = vertex_offsets[g.y] - first;
             if total > 0u {
-                let lambda = f32(total) / f32(g.y - g.x);
+                let lambda = connection_density() * f32(total) / f32(g.y - g.x);
                 let n_c = u32(lambda) + select(0u, 1u, rng_next(&rng) < fract(lambda));
                 for (var c = 0u; c < n_c; c++) {
                     let k = first + mul_hi(rng_next_u32(&rng), total);
@@ -192,7 +195,7 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
     let w_light = mis(c_dir_a) * (mp.vm_weight + lv.dvcm + lv.dvc * mis(l_rev));
     let w_camera = mis(l_dir_a) * (mp.vm_weight + path.dvcm + path.dvc * mis(c_rev));
     let w = mis_weight(w_light, w_camera);
-    let c = path.beta * lv.beta * f_c * f_l * (w / r2);
+    let c = path.beta * lv.beta * f_c * f_l * (w / (r2 * connection_density()));
     let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
     push_connection(ConnectionRay(seg[0], 1.0 - 1e-4, seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w, 0u, 0u, 0u));
 }

@@ -32,8 +32,10 @@ fn start_light_path(i: u32) -> SubpathState {
     path.beta = e.le * (e.cos_l / e.pdf_emit);
     let b0 = max3(path.beta);
     path.rr_norm = select(0.0, min(1.0 / b0, F32_MAX), b0 > 0.0);
-    path.dvcm = mis(e.pdf_pos / e.pdf_emit);
-    path.dvc = select(mis(e.cos_l / e.pdf_emit), 0.0, e.is_delta);
+    // The s = 1 and s = 0 terms, relative to a connection (mis.wgsl connection_density).
+    let n_c = mis(connection_density());
+    path.dvcm = mis(e.pdf_pos / e.pdf_emit) / n_c;
+    path.dvc = select(mis(e.cos_l / e.pdf_emit), 0.0, e.is_delta) / n_c;
     if VERTEX_MERGING {
         path.dvm = path.dvc * merge_params().vc_weight; // [tech. rep. (33)]
     }
@@ -130,7 +132,7 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     if BDPT {
         let pdf_rev = e.pdf_rev;
         let camera_pdf_a = camera_pdf_w(ch.cos_theta) * abs(dot(si.ng, w_cam)) / r2;
-        let w_light = mis(camera_pdf_a / globals.light_paths) * (merge_params().vm_weight + path.dvcm + path.dvc * mis(pdf_rev));
+        let w_light = mis(connection_density()) * mis(camera_pdf_a / globals.light_paths) * (merge_params().vm_weight + path.dvcm + path.dvc * mis(pdf_rev));
         w = mis_weight(w_light, 0.0);
     }
     let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;

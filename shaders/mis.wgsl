@@ -34,6 +34,20 @@ fn merge_params() -> MergeParams {
     return MergeParams(batch.merge_radius, batch.vm_weight, batch.vc_weight, batch.vm_norm);
 }
 
+// The light vertex cache's connection density n_c = E[N_c] · N_L / |C| (`--connection-density`):
+// a camera vertex connects to n_c · |C| / N_L cached vertices on average, so the s ≥ 2, t ≥ 2
+// strategies take n_c samples per path where s = 0, s = 1 and t = 1 take one. The balance
+// heuristic then weighs each strategy by its count, n_i p_i / Σ_k n_k p_k (Veach 1997, (9.13)).
+// dVCM and dVC are kept relative to a connection: the terms of s = 0 and s = 1 (the light
+// subpath's start) and of t = 1 (the camera subpath's start) enter divided by mis(n_c), and the
+// weights of s = 0, s = 1 and t = 1 multiply their sums by mis(n_c). Paired connections: 1.
+fn connection_density() -> f32 {
+    if LIGHT_VERTEX_CACHE {
+        return globals.connection_density;
+    }
+    return 1.0;
+}
+
 fn mis(x: f32) -> f32 {
     if MIS_POWER {
         return x * x;

@@ -144,7 +144,8 @@ struct Globals {
     // Vertex merging (VCM, PPM): the hash grid's bucket count (a power of two); the radius is
     // the batch's (BatchParams).
     merge_cells: u32,
-    pad0: u32,
+    // The light vertex cache's connection density n_c (mis.wgsl connection_density).
+    connection_density: f32,
     pad1: u32,
     pad2: u32,
 }

@@ -126,7 +126,16 @@ fn accessor_overruns_its_buffer_view() {
 #[test]
 fn impossible_options_are_refused() {
     let scene = common::repo_path("scenes/cornell-box/cornell-box.gltf");
-    for args in [vec!["--width", "0"], vec!["--spp", "0"], vec!["--max-depth", "5000"], vec!["--camera", "nope"]] {
+    for args in [
+        vec!["--width", "0"],
+        vec!["--spp", "0"],
+        vec!["--max-depth", "5000"],
+        vec!["--camera", "nope"],
+        vec!["--integrator", "bdpt", "--connections", "cache", "--connection-density", "0"],
+        vec!["--integrator", "bdpt", "--connections", "cache", "--connection-density", "NaN"],
+        vec!["--integrator", "bdpt", "--connection-density", "0.5"],
+        vec!["--integrator", "vcm", "--connections", "cache", "--connection-density", "0.5"],
+    ] {
         let out = std::env::temp_dir().join(format!("duality-opt-{}.png", std::process::id()));
         let r = Command::new(env!("CARGO_BIN_EXE_duality"))
             .args(["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap()])

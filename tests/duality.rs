@@ -197,31 +197,39 @@ fn thin_lens_pt_lt_bdpt_agree() {
 /// BDPT through the light vertex cache (`--connections cache`) estimates the same measurement:
 /// against PT and LT on the Cornell box, and against PT and paired BDPT where light subpaths
 /// start with delta vertices (glass and mirror spheres), over several batches (`batch_size`), so
-/// a vertex left over from an earlier batch would show up as extra light.
+/// a vertex left over from an earlier batch would show up as extra light; with each light
+/// subpath connected once per camera vertex in expectation, and a quarter as often
+/// (`--connection-density 0.25`).
 #[test]
 fn light_vertex_cache_agrees() {
     use duality::render::Connections;
     let gpu = common::gpu();
-    let run = |scene: &duality::scene::Scene, int: Integrator, connections: Connections, spp: u32, seed: u32| {
-        let s = RenderSettings { connections, batch_size: Some(24 * 24 * 16), ..settings(int, seed) };
+    let run = |scene: &duality::scene::Scene, int: Integrator, connections: Connections, connection_density: f32, spp: u32, seed: u32| {
+        let s = RenderSettings { connections, connection_density, batch_size: Some(24 * 24 * 16), ..settings(int, seed) };
         let (f, st) = common::render(&gpu, scene, s, spp);
         common::assert_finite(&f, &st);
         assert_eq!(st.overflows, 0);
         f
     };
     let cornell = common::cornell_box();
-    let pt = run(&cornell, Integrator::Pt, Connections::Paired, 512, 61);
-    let lt = run(&cornell, Integrator::Lt, Connections::Paired, 512, 62);
-    let cache = run(&cornell, Integrator::Bdpt, Connections::Cache, 256, 63);
-    let tests = 2.0 * 3.0 * 37.0;
+    let pt = run(&cornell, Integrator::Pt, Connections::Paired, 1.0, 512, 61);
+    let lt = run(&cornell, Integrator::Lt, Connections::Paired, 1.0, 512, 62);
+    let cache = run(&cornell, Integrator::Bdpt, Connections::Cache, 1.0, 256, 63);
+    let sparse = run(&cornell, Integrator::Bdpt, Connections::Cache, 0.25, 256, 67);
+    let tests = 4.0 * 3.0 * 37.0;
     common::assert_same_measurement(&pt, &cache, 4, tests, "cornell: PT vs BDPT (cache)");
     common::assert_same_measurement(&lt, &cache, 4, tests, "cornell: LT vs BDPT (cache)");
+    common::assert_same_measurement(&pt, &sparse, 4, tests, "cornell: PT vs BDPT (cache, density 0.25)");
+    common::assert_same_measurement(&lt, &sparse, 4, tests, "cornell: LT vs BDPT (cache, density 0.25)");
     let spheres = common::load("scenes/cornell-spheres/cornell-spheres.gltf");
-    let pt = run(&spheres, Integrator::Pt, Connections::Paired, 4096, 64);
-    let paired = run(&spheres, Integrator::Bdpt, Connections::Paired, 512, 65);
-    let cache = run(&spheres, Integrator::Bdpt, Connections::Cache, 512, 66);
-    let tests = 3.0 * 3.0 * 10.0;
+    let pt = run(&spheres, Integrator::Pt, Connections::Paired, 1.0, 4096, 64);
+    let paired = run(&spheres, Integrator::Bdpt, Connections::Paired, 1.0, 512, 65);
+    let cache = run(&spheres, Integrator::Bdpt, Connections::Cache, 1.0, 512, 66);
+    let sparse = run(&spheres, Integrator::Bdpt, Connections::Cache, 0.25, 512, 68);
+    let tests = 5.0 * 3.0 * 10.0;
     common::assert_same_measurement(&pt, &paired, 8, tests, "glass and mirror: PT vs BDPT (paired)");
     common::assert_same_measurement(&pt, &cache, 8, tests, "glass and mirror: PT vs BDPT (cache)");
     common::assert_same_measurement(&paired, &cache, 8, tests, "glass and mirror: paired vs cache");
+    common::assert_same_measurement(&pt, &sparse, 8, tests, "glass and mirror: PT vs BDPT (cache, density 0.25)");
+    common::assert_same_measurement(&paired, &sparse, 8, tests, "glass and mirror: paired vs cache (density 0.25)");
 }

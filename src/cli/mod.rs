@@ -78,6 +78,11 @@ pub struct SettingsArgs {
     /// or `cache` (to N_c vertices drawn from all light subpaths of the batch).
     #[arg(long, value_enum, default_value_t = Connections::Paired)]
     pub connections: Connections,
+    /// With `--connections cache` (bdpt): the connection density n_c, how many times each light
+    /// subpath is connected per camera vertex in expectation; a camera vertex connects to
+    /// n_c × (the mean light subpath's vertex count) cached vertices (1: as many as paired).
+    #[arg(long, default_value_t = 1.0)]
+    pub connection_density: f32,
     /// How subpaths are dispatched: `wavefront` (a dispatch per stage and bounce, per-stage GPU
     /// times), `megakernel` (one loop per invocation, the subpath in registers), `mixed` (light
     /// subpaths by the megakernel, camera subpaths by the wavefront) or `auto` (on CPU adapters
@@ -119,6 +124,12 @@ impl SettingsArgs {
         if !(self.radius_alpha > 0.0 && self.radius_alpha <= 1.0) {
             bail!("--radius-alpha {}: α must be in (0, 1] (1 keeps the radius fixed: biased, not consistent)", self.radius_alpha);
         }
+        if !(self.connection_density.is_finite() && self.connection_density > 0.0 && self.connection_density <= 16.0) {
+            bail!("--connection-density {}: the density must be in (0, 16]", self.connection_density);
+        }
+        if self.connection_density != 1.0 && (self.connections != Connections::Cache || self.integrator != Integrator::Bdpt) {
+            bail!("--connection-density {} needs --integrator bdpt --connections cache (paired connections, VCM and PPM connect each light subpath once)", self.connection_density);
+        }
         Ok(RenderSettings {
             width,
             height,
@@ -130,6 +141,7 @@ impl SettingsArgs {
             batch_size: self.batch,
             mis: self.mis,
             connections: self.connections,
+            connection_density: self.connection_density,
             kernel: self.kernel,
             general_pipelines: false,
             strategy_depth: None,

@@ -69,7 +69,11 @@ pub fn settings_key(s: &RenderSettings) -> String {
         s.seed,
         s.camera.as_deref().unwrap_or("-"),
         s.batch_size.map(|b| b.to_string()).unwrap_or_else(|| "auto".into()),
-    ) + &if s.integrator.merges() {
+    ) + &if s.connection_density != 1.0 {
+        format!(" connection_density={}", s.connection_density)
+    } else {
+        String::new()
+    } + &if s.integrator.merges() {
         format!(" radius={} radius_alpha={}", s.radius.map(|r| r.to_string()).unwrap_or_else(|| "auto".into()), s.radius_alpha)
     } else {
         String::new()

@@ -121,7 +121,7 @@ pub struct Globals {
     pub max_passes: u32,
     pub splat_scale: f32,
     pub merge_cells: u32,
-    pub pad0: u32,
+    pub connection_density: f32,
     pub pad1: u32,
     pub pad2: u32,
 }
@@ -345,7 +345,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
             [
                 cam_pos, tan_half_x, cam_right, tan_half_y, cam_up, lens_radius, cam_forward, focus_distance, env_light,
                 env_width, env_height, light_count, width, height, max_depth, rr_depth, seed, tri_count, light_paths, pixel_area,
-                max_light_vertices, strategy_depth, max_passes, splat_scale, merge_cells, pad0, pad1, pad2
+                max_light_vertices, strategy_depth, max_passes, splat_scale, merge_cells, connection_density, pad1, pad2
             ]
         ),
         layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, passes, merge_radius, vm_weight, vc_weight, vm_norm]),

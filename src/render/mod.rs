@@ -174,6 +174,9 @@ pub struct RenderSettings {
     pub mis: MisHeuristic,
     /// BDPT's connections: paired light subpaths or the light vertex cache.
     pub connections: Connections,
+    /// With the light vertex cache: the connection density n_c = E[N_c] · N_L / |C|, the times
+    /// each light subpath is connected per camera vertex in expectation (1: as often as paired).
+    pub connection_density: f32,
     /// Wavefront, megakernel or mixed, per subpath pass (`Kernel::Auto`: by the adapter's kind, the
     /// image size and the integrator).
     pub kernel: Kernel,
@@ -213,6 +216,7 @@ impl Default for RenderSettings {
             batch_size: None,
             mis: MisHeuristic::Balance,
             connections: Connections::Paired,
+            connection_density: 1.0,
             kernel: Kernel::Auto,
             general_pipelines: false,
             strategy_depth: None,

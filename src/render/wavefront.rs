@@ -191,11 +191,18 @@ impl Renderer {
             _ => 1,
         };
         // Connection rays per path in one queue: one (t = 1, or NEE) plus one per light vertex;
-        // light tracing's first queue also holds generate_light's s = 1, t = 1 rays.
+        // light tracing's first queue also holds generate_light's s = 1, t = 1 rays. Through the
+        // cache a camera vertex makes at most ⌈n_c · |C| / N_L⌉ ≤ ⌈n_c · max_lv⌉ connections.
+        let n_c = settings.connection_density;
+        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
+        if !(n_c > 0.0 && n_c <= 16.0) || (n_c != 1.0 && !(cache && integrator == Integrator::Bdpt)) {
+            bail!("connection density {n_c}: it must be in (0, 16], and other than 1 only for BDPT through the light vertex cache");
+        }
+        let density = n_c.max(1.0) as f64;
         let rays_per_path = match integrator {
             Integrator::Pt => 1,
             Integrator::Lt => 2,
-            Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => 1 + max_lv as u64,
+            Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => 1 + (density * max_lv as f64).ceil() as u64,
         };
         let shadow_size = if bidirectional { std::mem::size_of::<ConnectionRay>() } else { std::mem::size_of::<ShadowRay>() } as u64;
         // Batch: the whole image if it fits the device, else chunks of it.
@@ -221,7 +228,6 @@ impl Renderer {
         // elapsed time, which made the image depend on the machine's speed).
         let max_passes = if wanted >= 2 * pixels && !integrator.merges() { (wanted / pixels).min(MAX_PASSES_PER_BATCH) } else { 1 };
         let mut batch_size = if max_passes > 1 { max_passes * pixels } else { wanted.min(pixels) };
-        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
         if cache && batch_size < pixels {
             // Whole cache groups: rounded down, or up to one group (within the device's cap).
             let g = CACHE_GROUP as u64;
@@ -433,6 +439,7 @@ impl Renderer {
             strategy_depth: strategy_depth.unwrap_or(u32::MAX),
             splat_scale: splat_scale(scene.radiance_scale),
             merge_cells: cells,
+            connection_density: settings.connection_density,
             ..Default::default()
         };
         let mut r = Renderer {

@@ -129,6 +129,8 @@ impl App {
             max_depth: self.state.max_depth,
             mis: self.state.mis,
             strategy_depth: self.state.integrator.bidirectional_camera().then_some(2),
+            // The density is BDPT's alone (VCM's cache connects each light subpath once).
+            connection_density: if self.state.integrator == Integrator::Bdpt { self.base.connection_density } else { 1.0 },
             ..self.base.clone()
         }
     }
