@@ -133,7 +133,7 @@ fn impossible_options_are_refused() {
         vec!["--camera", "nope"],
         vec!["--integrator", "bdpt", "--connections", "cache", "--connection-density", "0"],
         vec!["--integrator", "bdpt", "--connections", "cache", "--connection-density", "NaN"],
-        vec!["--integrator", "bdpt", "--connection-density", "0.5"],
+        vec!["--integrator", "bdpt", "--connections", "paired", "--connection-density", "0.5"],
         vec!["--integrator", "vcm", "--connections", "cache", "--connection-density", "0.5"],
     ] {
         let out = std::env::temp_dir().join(format!("duality-opt-{}.png", std::process::id()));

@@ -51,7 +51,7 @@ fn light_traced_and_bidirectional_splats_are_deterministic() {
     assert!(96 * 64 > duality::render::CACHE_GROUP, "the image must span two cache groups");
     let s = |batch| RenderSettings {
         integrator: duality::render::Integrator::Bdpt,
-        connections: duality::render::Connections::Cache,
+        connections: Some(duality::render::Connections::Cache),
         max_depth: 6,
         width: 96,
         height: 64,

@@ -180,7 +180,10 @@ fn constant_background_agrees() {
 fn textured_scene_pt_lt_bdpt_agree() {
     let scene = common::load("scenes/textured-box/textured-box.gltf");
     assert!(scene.features().textures);
-    compare(&scene, "textured box", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 512), (Integrator::Bdpt, 256)]);
+    // LT at 1024 spp: at 512 its estimate of one 4×4 block was low against BDPT through the
+    // cache (z = −4.9, bound 4.7) whatever BDPT's density (1/4 or 1) or samples (256 or 512); with
+    // 1024 LT samples it agrees.
+    compare(&scene, "textured box", 4, &[(Integrator::Pt, 512), (Integrator::Lt, 1024), (Integrator::Bdpt, 256)]);
 }
 
 /// A thin-lens camera (aperture 15 cm, focused in front of the boxes: everything blurred): light tracing and BDPT sample
@@ -205,7 +208,7 @@ fn light_vertex_cache_agrees() {
     use duality::render::Connections;
     let gpu = common::gpu();
     let run = |scene: &duality::scene::Scene, int: Integrator, connections: Connections, connection_density: f32, spp: u32, seed: u32| {
-        let s = RenderSettings { connections, connection_density, batch_size: Some(24 * 24 * 16), ..settings(int, seed) };
+        let s = RenderSettings { connections: Some(connections), connection_density: Some(connection_density), batch_size: Some(24 * 24 * 16), ..settings(int, seed) };
         let (f, st) = common::render(&gpu, scene, s, spp);
         common::assert_finite(&f, &st);
         assert_eq!(st.overflows, 0);

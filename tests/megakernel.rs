@@ -18,7 +18,7 @@ fn assert_same(scene: &str, runs: &[(Integrator, Connections, Option<u32>)]) {
     let gpu = common::gpu();
     let scene = common::load(scene);
     for &(integrator, connections, batch_size) in runs {
-        let s = RenderSettings { width: 40, height: 32, integrator, connections, max_depth: 8, seed: 3, batch_size, ..Default::default() };
+        let s = RenderSettings { width: 40, height: 32, integrator, connections: Some(connections), max_depth: 8, seed: 3, batch_size, ..Default::default() };
         let (wave, ws) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Wavefront, ..s.clone() }, 3);
         let (mega, ms) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Megakernel, ..s.clone() }, 3);
         let what = format!("{}: {integrator} ({connections}), batch {batch_size:?}", scene.path.display());

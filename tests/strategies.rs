@@ -18,8 +18,8 @@ fn strategy_render(scene: &Scene, mis: MisHeuristic, connections: Connections, c
         max_depth: 3,
         strategy_depth: Some(3),
         mis,
-        connections,
-        connection_density,
+        connections: Some(connections),
+        connection_density: Some(connection_density),
         seed,
         ..Default::default()
     };

@@ -59,11 +59,11 @@ fn assert_agrees(what: &str, runs: &[Film], reference: &Film, regions: &[(&str, 
 
 #[test]
 fn merging_off_is_bdpt_bit_for_bit() {
-    // Radius 0: no merges and η_VCM = 0, so every MIS weight is BDPT's own. (Through the light
-    // vertex cache the images differ: VCM also stores the vertices at depth D, which only merges
+    // Radius 0: no merges and η_VCM = 0, so every MIS weight is BDPT's own, with paired
+    // connections (BDPT's default is the cache). (Through the light vertex cache the images differ: VCM also stores the vertices at depth D, which only merges
     // use, and the cache draws among all stored vertices.)
     let scene = common::cornell_box();
-    let s = RenderSettings { width: 16, height: 16, max_depth: 5, ..Default::default() };
+    let s = RenderSettings { width: 16, height: 16, max_depth: 5, connections: Some(duality::render::Connections::Paired), ..Default::default() };
     let bdpt = render(&scene, RenderSettings { integrator: Integrator::Bdpt, ..s.clone() }, 64);
     let vcm = render(&scene, RenderSettings { integrator: Integrator::Vcm, radius: Some(0.0), ..s }, 64);
     assert_eq!(bdpt.sum, vcm.sum, "VCM with merging off differs from BDPT");

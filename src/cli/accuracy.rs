@@ -6,7 +6,7 @@ use crate::film::{read_exr, write_atomic};
 use crate::plot;
 use crate::gpu::Gpu;
 use crate::metrics;
-use crate::render::{Integrator, MisHeuristic, RenderSettings, Renderer};
+use crate::render::{Connections, Integrator, MisHeuristic, RenderSettings, Renderer};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -114,7 +114,8 @@ pub struct ConvergeArgs {
     #[arg(long, default_value = "converge")]
     out: PathBuf,
     /// Sweep one knob with the first integrator: max-depth, rr-depth, mis, batch, resolution
-    /// (scale, reference-free only), pipelines (specialised,general). E.g. max-depth=1,2,4,8,inf
+    /// (scale, reference-free only), pipelines (specialised,general), connections (paired,cache),
+    /// connection-density (through the cache). E.g. max-depth=1,2,4,8,inf
     #[arg(long)]
     sweep: Option<String>,
     /// Exposure (stops) of the side-by-side PNG.
@@ -167,7 +168,18 @@ fn series_settings(a: &ConvergeArgs, integrators: &[Integrator], base: &RenderSe
                     _ => bail!("--sweep pipelines: '{v}' is not specialised or general"),
                 }
             }
-            _ => bail!("--sweep: unknown knob '{knob}' (max-depth, rr-depth, mis, batch, resolution, pipelines)"),
+            "connections" => {
+                s.connections = Some(match v {
+                    "paired" => Connections::Paired,
+                    "cache" => Connections::Cache,
+                    _ => bail!("--sweep connections: '{v}' is not paired or cache"),
+                })
+            }
+            "connection-density" => {
+                s.connections = Some(Connections::Cache);
+                s.connection_density = v.parse().ok().filter(|d: &f32| *d > 0.0 && *d <= 16.0).with_context(|| format!("--sweep connection-density: '{v}' is not a density in (0, 16]")).map(Some)?;
+            }
+            _ => bail!("--sweep: unknown knob '{knob}' (max-depth, rr-depth, mis, batch, resolution, pipelines, connections, connection-density)"),
         }
         out.push((format!("{integrator} {knob}={v}"), s));
     }

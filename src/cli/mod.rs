@@ -74,15 +74,17 @@ pub struct SettingsArgs {
     /// MIS heuristic of BDPT: balance, or power (β = 2).
     #[arg(long, value_enum, default_value_t = MisHeuristic::Balance)]
     pub mis: MisHeuristic,
-    /// BDPT connections: `paired` (each camera vertex to every vertex of its own light subpath)
-    /// or `cache` (to N_c vertices drawn from all light subpaths of the batch).
-    #[arg(long, value_enum, default_value_t = Connections::Paired)]
-    pub connections: Connections,
+    /// BDPT and VCM connections: `paired` (each camera vertex to every vertex of its own light
+    /// subpath) or `cache` (to N_c vertices drawn from the light subpaths of its cache group)
+    /// [default: cache for bdpt, paired for vcm].
+    #[arg(long, value_enum)]
+    pub connections: Option<Connections>,
     /// With `--connections cache` (bdpt): the connection density n_c, how many times each light
     /// subpath is connected per camera vertex in expectation; a camera vertex connects to
-    /// n_c × (the mean light subpath's vertex count) cached vertices (1: as many as paired).
-    #[arg(long, default_value_t = 1.0)]
-    pub connection_density: f32,
+    /// n_c × (the mean light subpath's vertex count) cached vertices (1: as many as paired)
+    /// [default: 0.25].
+    #[arg(long)]
+    pub connection_density: Option<f32>,
     /// How subpaths are dispatched: `wavefront` (a dispatch per stage and bounce, per-stage GPU
     /// times), `megakernel` (one loop per invocation, the subpath in registers), `mixed` (light
     /// subpaths by the megakernel, camera subpaths by the wavefront) or `auto` (on CPU adapters
@@ -124,11 +126,13 @@ impl SettingsArgs {
         if !(self.radius_alpha > 0.0 && self.radius_alpha <= 1.0) {
             bail!("--radius-alpha {}: α must be in (0, 1] (1 keeps the radius fixed: biased, not consistent)", self.radius_alpha);
         }
-        if !(self.connection_density.is_finite() && self.connection_density > 0.0 && self.connection_density <= 16.0) {
-            bail!("--connection-density {}: the density must be in (0, 16]", self.connection_density);
-        }
-        if self.connection_density != 1.0 && (self.connections != Connections::Cache || self.integrator != Integrator::Bdpt) {
-            bail!("--connection-density {} needs --integrator bdpt --connections cache (paired connections, VCM and PPM connect each light subpath once)", self.connection_density);
+        if let Some(d) = self.connection_density {
+            if !(d > 0.0 && d <= 16.0) {
+                bail!("--connection-density {d}: the density must be in (0, 16]");
+            }
+            if d != 1.0 && (self.connections == Some(Connections::Paired) || self.integrator != Integrator::Bdpt) {
+                bail!("--connection-density {d} needs --integrator bdpt with --connections cache (paired connections, VCM and PPM connect each light subpath once)");
+            }
         }
         Ok(RenderSettings {
             width,

@@ -61,7 +61,7 @@ pub fn settings_key(s: &RenderSettings) -> String {
         "integrator={} mis={} connections={} max_depth={} rr_depth={} size={}x{} seed={} camera={} batch={}",
         s.integrator,
         s.mis,
-        s.connections,
+        s.connections(),
         s.max_depth,
         if s.rr_depth == u32::MAX { "off".to_string() } else { s.rr_depth.to_string() },
         s.width,
@@ -69,8 +69,8 @@ pub fn settings_key(s: &RenderSettings) -> String {
         s.seed,
         s.camera.as_deref().unwrap_or("-"),
         s.batch_size.map(|b| b.to_string()).unwrap_or_else(|| "auto".into()),
-    ) + &if s.connection_density != 1.0 {
-        format!(" connection_density={}", s.connection_density)
+    ) + &if s.connection_density() != 1.0 {
+        format!(" connection_density={}", s.connection_density())
     } else {
         String::new()
     } + &if s.integrator.merges() {

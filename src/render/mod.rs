@@ -172,11 +172,13 @@ pub struct RenderSettings {
     /// Paths in flight per batch; `None` sizes it to the image and the device.
     pub batch_size: Option<u32>,
     pub mis: MisHeuristic,
-    /// BDPT's connections: paired light subpaths or the light vertex cache.
-    pub connections: Connections,
+    /// BDPT's and VCM's connections: paired light subpaths or the light vertex cache; `None`:
+    /// the integrator's default (`RenderSettings::connections`).
+    pub connections: Option<Connections>,
     /// With the light vertex cache: the connection density n_c = E[N_c] · N_L / |C|, the times
-    /// each light subpath is connected per camera vertex in expectation (1: as often as paired).
-    pub connection_density: f32,
+    /// each light subpath is connected per camera vertex in expectation (1: as often as paired);
+    /// `None`: the integrator's default (`RenderSettings::connection_density`).
+    pub connection_density: Option<f32>,
     /// Wavefront, megakernel or mixed, per subpath pass (`Kernel::Auto`: by the adapter's kind, the
     /// image size and the integrator).
     pub kernel: Kernel,
@@ -203,6 +205,26 @@ pub struct RenderSettings {
     pub data_layer_rows: Option<u32>,
 }
 
+/// BDPT's default connection density through the light vertex cache: at equal time it gave
+/// lower error than paired connections and than n_c = 1 on the Cornell box and door-ajar, and
+/// about the same on the other scenes measured (docs/performance.md, session 16).
+pub const DEFAULT_CONNECTION_DENSITY: f32 = 0.25;
+
+impl RenderSettings {
+    /// The connections in use: as set, else the light vertex cache for BDPT (the faster at equal
+    /// error) and paired ones for VCM (whose merges were tuned with them).
+    pub fn connections(&self) -> Connections {
+        self.connections.unwrap_or(if self.integrator == Integrator::Bdpt { Connections::Cache } else { Connections::Paired })
+    }
+
+    /// The connection density in use: as set, else DEFAULT_CONNECTION_DENSITY for BDPT through
+    /// the cache and 1 otherwise (paired connections and VCM connect each light subpath once).
+    pub fn connection_density(&self) -> f32 {
+        let bdpt_cache = self.integrator == Integrator::Bdpt && self.connections() == Connections::Cache;
+        self.connection_density.unwrap_or(if bdpt_cache { DEFAULT_CONNECTION_DENSITY } else { 1.0 })
+    }
+}
+
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
@@ -215,8 +237,8 @@ impl Default for RenderSettings {
             camera: None,
             batch_size: None,
             mis: MisHeuristic::Balance,
-            connections: Connections::Paired,
-            connection_density: 1.0,
+            connections: None,
+            connection_density: None,
             kernel: Kernel::Auto,
             general_pipelines: false,
             strategy_depth: None,

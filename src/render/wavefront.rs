@@ -193,8 +193,8 @@ impl Renderer {
         // Connection rays per path in one queue: one (t = 1, or NEE) plus one per light vertex;
         // light tracing's first queue also holds generate_light's s = 1, t = 1 rays. Through the
         // cache a camera vertex makes at most ⌈n_c · |C| / N_L⌉ ≤ ⌈n_c · max_lv⌉ connections.
-        let n_c = settings.connection_density;
-        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections == Connections::Cache;
+        let n_c = settings.connection_density();
+        let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections() == Connections::Cache;
         if !(n_c > 0.0 && n_c <= 16.0) || (n_c != 1.0 && !(cache && integrator == Integrator::Bdpt)) {
             bail!("connection density {n_c}: it must be in (0, 16], and other than 1 only for BDPT through the light vertex cache");
         }
@@ -439,7 +439,7 @@ impl Renderer {
             strategy_depth: strategy_depth.unwrap_or(u32::MAX),
             splat_scale: splat_scale(scene.radiance_scale),
             merge_cells: cells,
-            connection_density: settings.connection_density,
+            connection_density: n_c,
             ..Default::default()
         };
         let mut r = Renderer {

@@ -130,7 +130,7 @@ impl App {
             mis: self.state.mis,
             strategy_depth: self.state.integrator.bidirectional_camera().then_some(2),
             // The density is BDPT's alone (VCM's cache connects each light subpath once).
-            connection_density: if self.state.integrator == Integrator::Bdpt { self.base.connection_density } else { 1.0 },
+            connection_density: if self.state.integrator == Integrator::Bdpt { self.base.connection_density } else { None },
             ..self.base.clone()
         }
     }
