@@ -206,8 +206,9 @@ pub struct RenderSettings {
 }
 
 /// BDPT's default connection density through the light vertex cache: at equal time it gave
-/// lower error than paired connections and than n_c = 1 on the Cornell box and door-ajar, and
-/// about the same on the other scenes measured (docs/performance.md, session 16).
+/// lower error than paired connections and than n_c = 1 on the Cornell box, door-ajar and
+/// sky-courtyard, and about the same on the other scenes measured (docs/performance.md,
+/// session 16).
 pub const DEFAULT_CONNECTION_DENSITY: f32 = 0.25;
 
 impl RenderSettings {
