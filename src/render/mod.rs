@@ -213,7 +213,7 @@ pub const DEFAULT_CONNECTION_DENSITY: f32 = 0.25;
 
 impl RenderSettings {
     /// The connections in use: as set, else the light vertex cache for BDPT (the faster at equal
-    /// error) and paired ones for VCM (whose merges were tuned with them).
+    /// error) and paired ones for VCM (as before; its cache was not compared at equal time).
     pub fn connections(&self) -> Connections {
         self.connections.unwrap_or(if self.integrator == Integrator::Bdpt { Connections::Cache } else { Connections::Paired })
     }
