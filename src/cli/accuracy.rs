@@ -177,7 +177,10 @@ fn series_settings(a: &ConvergeArgs, integrators: &[Integrator], base: &RenderSe
             }
             "connection-density" => {
                 s.connections = Some(Connections::Cache);
-                s.connection_density = v.parse().ok().filter(|d: &f32| *d > 0.0 && *d <= 16.0).with_context(|| format!("--sweep connection-density: '{v}' is not a density in (0, 16]")).map(Some)?;
+                s.connection_density = Some(v.parse().with_context(|| format!("--sweep connection-density: '{v}' is not a number"))?);
+                if let Some(e) = s.connection_density_error() {
+                    bail!("--sweep {e}");
+                }
             }
             _ => bail!("--sweep: unknown knob '{knob}' (max-depth, rr-depth, mis, batch, resolution, pipelines, connections, connection-density)"),
         }

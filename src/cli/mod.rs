@@ -126,15 +126,7 @@ impl SettingsArgs {
         if !(self.radius_alpha > 0.0 && self.radius_alpha <= 1.0) {
             bail!("--radius-alpha {}: α must be in (0, 1] (1 keeps the radius fixed: biased, not consistent)", self.radius_alpha);
         }
-        if let Some(d) = self.connection_density {
-            if !(d > 0.0 && d <= 16.0) {
-                bail!("--connection-density {d}: the density must be in (0, 16]");
-            }
-            if d != 1.0 && (self.connections == Some(Connections::Paired) || self.integrator != Integrator::Bdpt) {
-                bail!("--connection-density {d} needs --integrator bdpt with --connections cache (paired connections, VCM and PPM connect each light subpath once)");
-            }
-        }
-        Ok(RenderSettings {
+        let settings = RenderSettings {
             width,
             height,
             integrator: self.integrator,
@@ -155,7 +147,11 @@ impl SettingsArgs {
             radius: self.radius,
             radius_alpha: self.radius_alpha,
             data_layer_rows: self.data_layer_rows,
-        })
+        };
+        if let Some(e) = settings.connection_density_error() {
+            bail!("--connection-density: {e}");
+        }
+        Ok(settings)
     }
 }
 

@@ -210,6 +210,8 @@ pub struct RenderSettings {
 /// sky-courtyard, and about the same on the other scenes measured (docs/performance.md,
 /// session 16).
 pub const DEFAULT_CONNECTION_DENSITY: f32 = 0.25;
+/// The largest connection density: the connection queue holds ⌈n_c · max_lv⌉ rays per vertex.
+pub const MAX_CONNECTION_DENSITY: f32 = 16.0;
 
 impl RenderSettings {
     /// The connections in use: as set, else the light vertex cache for BDPT (the faster at equal
@@ -221,8 +223,24 @@ impl RenderSettings {
     /// The connection density in use: as set, else DEFAULT_CONNECTION_DENSITY for BDPT through
     /// the cache and 1 otherwise (paired connections and VCM connect each light subpath once).
     pub fn connection_density(&self) -> f32 {
-        let bdpt_cache = self.integrator == Integrator::Bdpt && self.connections() == Connections::Cache;
-        self.connection_density.unwrap_or(if bdpt_cache { DEFAULT_CONNECTION_DENSITY } else { 1.0 })
+        self.connection_density.unwrap_or(if self.bdpt_cache() { DEFAULT_CONNECTION_DENSITY } else { 1.0 })
+    }
+
+    /// Why the connection density in use cannot be rendered, if it cannot: one check for the
+    /// renderer, the CLI and `converge --sweep`.
+    pub fn connection_density_error(&self) -> Option<String> {
+        let n_c = self.connection_density();
+        if !(n_c > 0.0 && n_c <= MAX_CONNECTION_DENSITY) {
+            return Some(format!("connection density {n_c}: it must be in (0, {MAX_CONNECTION_DENSITY}]"));
+        }
+        if n_c != 1.0 && !self.bdpt_cache() {
+            return Some(format!("connection density {n_c}: other than 1 only for --integrator bdpt with --connections cache (paired connections, VCM and PPM connect each light subpath once)"));
+        }
+        None
+    }
+
+    fn bdpt_cache(&self) -> bool {
+        self.integrator == Integrator::Bdpt && self.connections() == Connections::Cache
     }
 }
 

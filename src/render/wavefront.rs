@@ -195,8 +195,8 @@ impl Renderer {
         // cache a camera vertex makes at most ⌈n_c · |C| / N_L⌉ ≤ ⌈n_c · max_lv⌉ connections.
         let n_c = settings.connection_density();
         let cache = matches!(integrator, Integrator::Bdpt | Integrator::Vcm) && settings.connections() == Connections::Cache;
-        if !(n_c > 0.0 && n_c <= 16.0) || (n_c != 1.0 && !(cache && integrator == Integrator::Bdpt)) {
-            bail!("connection density {n_c}: it must be in (0, 16], and other than 1 only for BDPT through the light vertex cache");
+        if let Some(e) = settings.connection_density_error() {
+            bail!(e);
         }
         let density = n_c.max(1.0) as f64;
         let rays_per_path = match integrator {
