@@ -14,8 +14,9 @@
 @group(1) @binding(11) var<storage, read_write> strategy_accum: array<atomic<u32>>;
 // Per-strategy images, (weighted, unweighted) for each (s, t) kept, as sums over passes.
 @group(1) @binding(12) var<storage, read_write> strategy_film: array<FilmPixel>;
-// Exclusive prefix sum of vertex_count over the batch's slots, and the total at [batch_size]
-// (the light vertex cache's index: `cache_light_vertices`).
+// The light vertex cache's index: the exclusive prefix sum of vertex_count over the batch's
+// slots and the total at [batch_size] (`cache_light_vertices`), then from [batch_size + 1] the
+// light_vertices index of each cache vertex 0 .. total − 1 (`index_light_vertices`).
 @group(1) @binding(13) var<storage, read_write> vertex_offsets: array<u32>;
 // Vertex merging's hash grid of the batch's light vertices (merging.wgsl): per-cell counts,
 // cell starts, then the vertices' indices sorted by cell and, within a cell, by index.

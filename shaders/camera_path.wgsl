@@ -19,7 +19,7 @@ fn start_camera_path(i: u32) -> SubpathState {
     var rng = 0u;
     let ray = camera_sample(slot, &rng);
     let pdf_w = camera_pdf_w(dot(ray.d, globals.cam_forward));
-    return SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w) / mis(connection_density()), 0.0, rng, SUBPATH_SPECULAR, 1.0, 0.0, 0u, 0u, 0u);
+    return SubpathState(ray.o, slot, ray.d, 1u, vec3f(1.0), mis(globals.light_paths / pdf_w) / mis(connection_density()), 0.0, rng, SUBPATH_SPECULAR, 1.0, 0.0);
 }
 
 // The s = 0 weight: 1 when seen directly; PPM counts only all-specular camera paths (weight 1),
@@ -103,7 +103,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
                 if !ls.is_delta {
                     target_p = offset_ray_origin(ls.p, ls.p_err, ls.n, o - ls.p);
                 }
-                push_connection(ConnectionRay(o, 1.0 - 1e-4, target_p - o, (*path).pixel, c, 1u | (t << 16u), w, 0u, 0u, 0u));
+                push_connection(ConnectionRay(o, target_p - o, (*path).pixel, c, 1u | (t << 16u), w));
             }
         }
     }
@@ -126,18 +126,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
                 let n_c = u32(lambda) + select(0u, 1u, rng_next(&rng) < fract(lambda));
                 for (var c = 0u; c < n_c; c++) {
                     let k = first + mul_hi(rng_next_u32(&rng), total);
-                    // The slot whose vertices hold index k: offsets[lo] ≤ k < offsets[lo + 1].
-                    var lo = g.x;
-                    var hi = g.y;
-                    while hi - lo > 1u {
-                        let mid = (lo + hi) / 2u;
-                        if vertex_offsets[mid] <= k {
-                            lo = mid;
-                        } else {
-                            hi = mid;
-                        }
-                    }
-                    let lv = light_vertices[lo * globals.max_light_vertices + k - vertex_offsets[lo]];
+                    let lv = light_vertices[vertex_offsets[batch.batch_size + 1u + k]];
                     if lv.length + (*path).length <= globals.max_depth {
                         connect_vertices(*path, si, m, wo, lv, t, mp);
                     }
@@ -197,7 +186,7 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
     let w = mis_weight(w_light, w_camera);
     let c = path.beta * lv.beta * f_c * f_l * (w / (r2 * connection_density()));
     let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
-    push_connection(ConnectionRay(seg[0], 1.0 - 1e-4, seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w, 0u, 0u, 0u));
+    push_connection(ConnectionRay(seg[0], seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w));
 }
 
 // The light vertex cache group of linear slot l (passes.wgsl), as batch slots [x, y): the block

@@ -16,7 +16,7 @@ fn push_connection(r: ConnectionRay) {
     }
     if INLINE_CONNECTIONS {
         inline_connections += 1u;
-        if trace(r.origin, r.dir, r.t_max, true, inline_lane).tri == MISS {
+        if trace(r.origin, r.dir, CONNECTION_T_MAX, true, inline_lane).tri == MISS {
             splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
         }
         return;
@@ -26,7 +26,16 @@ fn push_connection(r: ConnectionRay) {
         atomicAdd(&stats[S_OVERFLOW], 1u); // sized on the host so this never happens
         return;
     }
-    shadow_rays[k] = r;
+    // Member by member: lavapipe stores each member written (a lane loop per word), and only the
+    // strategy images read s, t and the weight.
+    shadow_rays[k].origin = r.origin;
+    shadow_rays[k].dir = r.dir;
+    shadow_rays[k].pixel = r.pixel;
+    shadow_rays[k].contrib = r.contrib;
+    if STRATEGY_IMAGES {
+        shadow_rays[k].strategy = r.strategy;
+        shadow_rays[k].mis_weight = r.mis_weight;
+    }
 }
 
 // Unnormalised direction from p (offset off its surface) to q (offset off its own): t in (0, 1).

@@ -16,7 +16,7 @@ fn start_light_path(i: u32) -> SubpathState {
     let u_pos = rng_next2(&rng);
     let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));
     let e = sample_le(u_sel, u_pos, u_dir);
-    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0, 0.0, 0u, 0u, 0u);
+    var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0, 0.0);
     if !e.ok {
         return path;
     }
@@ -61,7 +61,7 @@ fn connect_light_point(e: EmissionSample, slot: u32, u_lens: vec2f) {
     let cos_l = abs(dot(e.n, w_cam));
     let origin = offset_ray_origin(e.p, e.p_err, e.n, w_cam);
     let c = e.le * cos_l / (e.pdf_pos * globals.pixel_area * ch.cos_theta * ch.cos_theta * ch.cos_theta * r2 * globals.light_paths);
-    push_connection(ConnectionRay(origin, 1.0 - 1e-4, ch.lens - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0, 0u, 0u, 0u));
+    push_connection(ConnectionRay(origin, ch.lens - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0));
 }
 
 // Whether the emitter sampled by `e` sends light along w (front face only unless double-sided).
@@ -138,5 +138,5 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;
     let c = path.beta * f * (w / (globals.pixel_area * c3 * r2 * globals.light_paths));
     let o = offset_ray_origin(si.p, si.p_err, si.ng, w_cam);
-    push_connection(ConnectionRay(o, 1.0 - 1e-4, ch.lens - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w, 0u, 0u, 0u));
+    push_connection(ConnectionRay(o, ch.lens - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w));
 }

@@ -197,9 +197,6 @@ struct SubpathState {
     rr_norm: f32,
     // SmallVCM's dVM (vertex merging; 0 when merging is off).
     dvm: f32,
-    pad0: u32,
-    pad1: u32,
-    pad2: u32,
 }
 
 // The subpath starts at an infinitely distant light: no 1/r² at its first segment (SmallVCM).
@@ -228,20 +225,22 @@ struct LightVertex {
     dvm: f32,
 }
 
-// A connection (shadow) ray whose unoccluded contribution is splatted into a pixel.
+// A connection (shadow) ray whose unoccluded contribution is splatted into a pixel: the segment
+// from origin to origin + dir, tested for t in (0, CONNECTION_T_MAX). No explicit padding (the
+// size rounds up to 64 bytes): lavapipe stores every member written, pads included.
 struct ConnectionRay {
     origin: vec3f,
-    t_max: f32,
     dir: vec3f,
     pixel: u32,
     contrib: vec3f,
-    // s | t << 16, for the strategy images.
+    // s | t << 16, and the MIS weight: read for the strategy images only.
     strategy: u32,
     mis_weight: f32,
-    pad0: u32,
-    pad1: u32,
-    pad2: u32,
 }
+
+// Where a connection segment's test ends, as a fraction of its length: short of the far vertex,
+// whose own surface the offset origin (connection_between) keeps behind it.
+const CONNECTION_T_MAX: f32 = 1.0 - 1e-4;
 
 struct Hit {
     t: f32,

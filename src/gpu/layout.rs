@@ -194,15 +194,15 @@ pub struct LightVertex {
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct ConnectionRay {
     pub origin: [f32; 3],
-    pub t_max: f32,
+    pub pad0: u32,
     pub dir: [f32; 3],
     pub pixel: u32,
     pub contrib: [f32; 3],
     pub strategy: u32,
     pub mis_weight: f32,
-    pub pad0: u32,
     pub pad1: u32,
     pub pad2: u32,
+    pub pad3: u32,
 }
 
 #[repr(C)]
@@ -319,7 +319,8 @@ pub const S_SHADOW: usize = 2;
 pub const S_NONFINITE: usize = 4;
 pub const S_OVERFLOW: usize = 6;
 
-/// (WGSL name, size, [(field, offset)]) of every shared struct, for the layout test.
+/// (WGSL name, size, [(field, offset)]) of every shared struct, for the layout test. Rust pads
+/// that the WGSL struct leaves implicit (its size rounds up to its alignment) are not listed.
 pub type LayoutEntry = (&'static str, usize, Vec<(&'static str, usize)>);
 
 macro_rules! layout_of {
@@ -351,12 +352,12 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(BatchParams, "BatchParams", [batch_start, batch_size, sample_index, passes, merge_radius, vm_weight, vc_weight, vm_norm]),
         layout_of!(PathState, "PathState", [origin, pixel, dir, depth, throughput, pdf_dir, radiance, rng]),
         layout_of!(Hit, "Hit", [t, tri, b1, b2]),
-        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, rr_norm, dvm, pad0, pad1, pad2]),
+        layout_of!(SubpathState, "SubpathState", [origin, pixel, dir, length, beta, dvcm, dvc, rng, flags, rr_norm, dvm]),
         layout_of!(LightVertex, "LightVertex", [p, material, ng, length, ns, dvcm, wo, dvc, beta, p_err, tri, b1, b2, dvm]),
         layout_of!(
             ConnectionRay,
             "ConnectionRay",
-            [origin, t_max, dir, pixel, contrib, strategy, mis_weight, pad0, pad1, pad2]
+            [origin, dir, pixel, contrib, strategy, mis_weight]
         ),
         layout_of!(ShadowRay, "ShadowRay", [origin, t_max, dir, path, contrib, pad]),
         layout_of!(FilmPixel, "FilmPixel", [sum, sum_sq]),

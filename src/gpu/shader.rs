@@ -62,6 +62,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "stages/shade_light",
     "stages/connect",
     "stages/cache_light_vertices",
+    "stages/index_light_vertices",
     "stages/grid_count",
     "stages/grid_scan",
     "stages/grid_scatter",

@@ -4,9 +4,9 @@
 //!   pt:   generate → { intersect → shade → advance → shadow } × (D + 1) → accumulate
 //!   lt:   generate_light → { intersect → shade_light → advance → connect } × (D + 1) → splat
 //!   bdpt: generate_light → { intersect → shade_light → advance → connect } × (D + 1)
-//!         → [cache_light_vertices] → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
+//!         → [cache_light_vertices → index_light_vertices] → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
 //!   vcm, ppm: as bdpt, with vertex merging's grid built after the light subpaths:
-//!         … → [cache_light_vertices] → grid_count → grid_scan → grid_scatter → grid_sort → generate_camera → …
+//!         … → [cache_light_vertices → index_light_vertices] → grid_count → grid_scan → grid_scatter → grid_sort → generate_camera → …
 //!
 //! (`splat` runs once per pass, after all batches.) Each stage is one Rust call and one WGSL
 //! entry point of the same name.
@@ -69,14 +69,16 @@ const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 /// subpath pass as its megakernel or as the wavefront's stages, as `kernel` (resolved) says.
 fn stage_list(integrator: Integrator, kernel: Kernel) -> Vec<(&'static str, bool)> {
     // VCM and PPM: the light vertices sorted into the hash grid before the camera subpaths start.
+    // The light vertex cache's index (`--connections cache` only).
+    const CACHE: [(&str, bool); 2] = [("cache_light_vertices", false), ("index_light_vertices", false)];
     const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
     let light = LIGHT_SUBPATHS.stages(light_megakernel(kernel));
     let camera = CAMERA_SUBPATHS.stages(camera_megakernel(kernel));
     let mut list = match integrator {
         Integrator::Pt => [PT_PATHS.stages(camera_megakernel(kernel)), vec![("accumulate", false)]].concat(),
         Integrator::Lt => [light, vec![("splat", false)]].concat(),
-        Integrator::Bdpt => [light, vec![("cache_light_vertices", false)], camera, vec![("splat", false)]].concat(),
-        Integrator::Vcm | Integrator::Ppm => [light, vec![("cache_light_vertices", false)], GRID.to_vec(), camera, vec![("splat", false)]].concat(),
+        Integrator::Bdpt => [light, CACHE.to_vec(), camera, vec![("splat", false)]].concat(),
+        Integrator::Vcm | Integrator::Ppm => [light, CACHE.to_vec(), GRID.to_vec(), camera, vec![("splat", false)]].concat(),
     };
     let mut seen = std::collections::HashSet::new();
     list.retain(|(name, _)| seen.insert(*name));
@@ -254,7 +256,9 @@ impl Renderer {
         let merge_grid = rw_buffer(&device, "merge grid", grid_words * 4, none);
         let light_vertices = rw_buffer(&device, "light vertices", lv_count * lv_size, none);
         let vertex_count = rw_buffer(&device, "light vertex counts", b * 4, none);
-        let vertex_offsets = rw_buffer(&device, "light vertex cache offsets", (b + 1) * 4, none);
+        // Offsets and total (b + 1 words), then with the cache one index per cache vertex.
+        let index_words = if cache { b + 1 + lv_count } else { b + 1 };
+        let vertex_offsets = rw_buffer(&device, "light vertex cache index", index_words * 4, none);
         let splat_buf = rw_buffer(&device, "splat", if bidirectional { max_passes * pixels * 24 } else { 16 }, none);
         let strategy_depth = settings.strategy_depth.filter(|_| bidirectional);
         let strategy_images = strategy_depth.map(|d| strategy_count(d) + if integrator.merges() { merge_strategy_count(d) } else { 0 }).unwrap_or(0);
@@ -405,7 +409,7 @@ impl Renderer {
         };
         let mut pipelines = HashMap::new();
         for (name, control) in stage_list(integrator, kernel) {
-            if name == "cache_light_vertices" && !cache {
+            if matches!(name, "cache_light_vertices" | "index_light_vertices") && !cache {
                 continue; // only the stages the settings need
             }
             let p = stage(name, if control { &with_control } else { &plain }, control)?;
@@ -550,6 +554,7 @@ impl Renderer {
                 self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_megakernel(self.kernel));
                 if self.pipelines.contains_key("cache_light_vertices") {
                     self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
+                    self.stage(enc, "index_light_vertices", 0, params_offset, Dispatch::Direct(groups));
                 }
                 if self.settings.integrator.merges() {
                     self.stage(enc, "grid_count", 0, params_offset, Dispatch::Direct(groups));
