@@ -126,7 +126,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
                 let n_c = u32(lambda) + select(0u, 1u, rng_next(&rng) < fract(lambda));
                 for (var c = 0u; c < n_c; c++) {
                     let k = first + mul_hi(rng_next_u32(&rng), total);
-                    let lv = light_vertices[vertex_offsets[batch.batch_size + 1u + k]];
+                    let lv = load_light_vertex(vertex_offsets[batch.batch_size + 1u + k]);
                     if lv.length + (*path).length <= globals.max_depth {
                         connect_vertices(*path, si, m, wo, lv, t, mp);
                     }
@@ -136,7 +136,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
             // The light subpath traced for this slot.
             let n_lv = vertex_count[p];
             for (var j = 0u; j < n_lv; j++) {
-                let lv = light_vertices[p * globals.max_light_vertices + j];
+                let lv = load_light_vertex(p * globals.max_light_vertices + j);
                 if lv.length + (*path).length > globals.max_depth {
                     break;
                 }

@@ -53,9 +53,21 @@ fn extend_subpath(p: u32, path_in: SubpathState, m: Material, si: Interaction, w
     }
 }
 
-// Subpath p continues: stored, and queued for the next bounce.
+// Subpath p continues: stored, and queued for the next bounce. Member by member, without those
+// no vertex changes (pixel, rr_norm: set at the start) and dVM without merging: lavapipe stores
+// each member written, a lane loop per word.
 fn queue_subpath(p: u32, path: SubpathState) {
-    paths[p] = path;
+    paths[p].origin = path.origin;
+    paths[p].dir = path.dir;
+    paths[p].length = path.length;
+    paths[p].beta = path.beta;
+    paths[p].dvcm = path.dvcm;
+    paths[p].dvc = path.dvc;
+    paths[p].rng = path.rng;
+    paths[p].flags = path.flags;
+    if VERTEX_MERGING {
+        paths[p].dvm = path.dvm;
+    }
     let n = atomicAdd(&counters[Q_RAYS_NEXT], 1u);
     queue_out[n] = p;
 }

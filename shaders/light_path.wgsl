@@ -92,8 +92,8 @@ fn light_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
     let stored = vertex_count[p];
     let usable = k + select(1u, 0u, VERTEX_MERGING) <= globals.max_depth;
     if BDPT && !delta && usable && stored < globals.max_light_vertices {
-        light_vertices[p * globals.max_light_vertices + stored] =
-            LightVertex(si.p, si.material, si.ng, k, si.ns, (*path).dvcm, wo, (*path).dvc, (*path).beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, (*path).dvm);
+        store_light_vertex(p * globals.max_light_vertices + stored,
+            LightVertex(si.p, si.material, si.ng, k, si.ns, (*path).dvcm, wo, (*path).dvc, (*path).beta, max3(si.p_err), hit.tri, hit.b1, hit.b2, (*path).dvm));
         vertex_count[p] = stored + 1u;
     }
     var rng = (*path).rng;
@@ -109,6 +109,45 @@ fn light_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
     }
     (*path).rng = rng;
     return continue_subpath(path, m, si, wo, true);
+}
+
+// Whether a shading normal can differ from the geometric one.
+const SHADING_NORMALS: bool = INTERPOLATED_NORMALS || NORMAL_MAPS;
+
+// Light vertex i, member by member and only what the scene's features read back (load_light_vertex):
+// the shading normal where one differs from ng, the hit's triangle and barycentrics where
+// textures need them, dVM where merging does. lavapipe stores every member written, a lane loop
+// per word.
+fn store_light_vertex(i: u32, lv: LightVertex) {
+    light_vertices[i].p = lv.p;
+    light_vertices[i].material = lv.material;
+    light_vertices[i].ng = lv.ng;
+    light_vertices[i].length = lv.length;
+    if SHADING_NORMALS {
+        light_vertices[i].ns = lv.ns;
+    }
+    light_vertices[i].dvcm = lv.dvcm;
+    light_vertices[i].wo = lv.wo;
+    light_vertices[i].dvc = lv.dvc;
+    light_vertices[i].beta = lv.beta;
+    light_vertices[i].p_err = lv.p_err;
+    if TEXTURES {
+        light_vertices[i].tri = lv.tri;
+        light_vertices[i].b1 = lv.b1;
+        light_vertices[i].b2 = lv.b2;
+    }
+    if VERTEX_MERGING {
+        light_vertices[i].dvm = lv.dvm;
+    }
+}
+
+// Light vertex i as store_light_vertex left it: ns = ng where no shading normal differs from it.
+fn load_light_vertex(i: u32) -> LightVertex {
+    var lv = light_vertices[i];
+    if !SHADING_NORMALS {
+        lv.ns = lv.ng;
+    }
+    return lv;
 }
 
 // t = 1 [tech. rep. (46)-(47)]: splat β · f · We-factor into the pixel the vertex projects to.

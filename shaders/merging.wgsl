@@ -60,7 +60,7 @@ fn merge_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f, t
         }
         let end = grid_start(h + 1u);
         for (var e = grid_start(h); e < end; e++) {
-            let lv = light_vertices[grid_entry(e)];
+            let lv = load_light_vertex(grid_entry(e));
             if lv.length + path.length > globals.max_depth + 1u {
                 continue;
             }

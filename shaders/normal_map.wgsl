@@ -2,6 +2,7 @@
 // frame of the interpolated tangent (w: the bitangent's sign) and shading normal. The result is a
 // shading normal like NORMAL's (the adjoint correction and the geometric-side checks apply).
 // Three vec4 per triangle: each corner's tangent xyz and sign.
+const NORMAL_MAPS: bool = true;
 @group(0) @binding(14) var tri_tangents: texture_storage_2d_array<rgba32uint, read>;
 
 fn tri_tangent(k: u32) -> vec4f {

@@ -1,4 +1,5 @@
 // Shading normals from glTF NORMAL, interpolated and renormalised (scene-semantics.md).
+const INTERPOLATED_NORMALS: bool = true;
 @group(0) @binding(6) var tri_normals: texture_storage_2d_array<rgba32uint, read>;
 
 fn tri_normal(k: u32) -> vec3f {

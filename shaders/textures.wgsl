@@ -4,6 +4,7 @@
 // sRGB decoded to linear before filtering (scene-semantics.md). uv (0, 0) is the image's
 // top-left corner; texel centres sit at (i + ½) / size.
 // Data textures: TexInfo (one texel each), the RGBA8 texels (data_word), uvs, TexRef (two texels).
+const TEXTURES: bool = true;
 @group(0) @binding(10) var tex_info: texture_storage_2d_array<rgba32uint, read>;
 @group(0) @binding(11) var texels: texture_storage_2d_array<rgba32uint, read>;
 // Two vec4 per triangle and uv set: (u0, v0, u1, v1), (u2, v2, –, –); set 1 (when a texture

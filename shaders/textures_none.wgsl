@@ -1,4 +1,5 @@
 // Scenes without textures: composed instead of textures.wgsl (its bindings disappear).
+const TEXTURES: bool = false;
 fn material_at(m: Material, tri: u32, b1: f32, b2: f32) -> Material {
     return m;
 }
