@@ -32,7 +32,7 @@ fn rust_structs_match_naga_layout() {
 fn every_stage_validates() {
     let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate", "megakernel"];
     let bidir = [
-        "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "index_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "splat",
+        "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "index_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "intersect_shade_camera", "splat",
         "megakernel_light", "megakernel_camera",
     ];
     for (normals, environment, textures, normal_map, alpha, merging) in [

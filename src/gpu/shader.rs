@@ -69,6 +69,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "stages/grid_sort",
     "stages/generate_camera",
     "stages/shade_camera",
+    "stages/intersect_shade_camera",
     "stages/splat",
     "stages/aov",
     "display",

@@ -5,6 +5,7 @@
 //!   lt:   generate_light → { intersect → shade_light → advance → connect } × (D + 1) → splat
 //!   bdpt: generate_light → { intersect → shade_light → advance → connect } × (D + 1)
 //!         → [cache_light_vertices → index_light_vertices] → generate_camera → { intersect → shade_camera → advance → connect } × (D + 1) → splat
+//!         (the mixed kernel: megakernel_light, and intersect_shade_camera for intersect → shade_camera)
 //!   vcm, ppm: as bdpt, with vertex merging's grid built after the light subpaths:
 //!         … → [cache_light_vertices → index_light_vertices] → grid_count → grid_scan → grid_scatter → grid_sort → generate_camera → …
 //!
@@ -36,30 +37,51 @@ pub const CACHE_GROUP: u32 = 4096;
 const BOUNCES_PER_CHECK: usize = 8;
 
 /// A subpath pass's stages: its megakernel, or the wavefront's generate, then per bounce
-/// intersect, shade, advance and the shade's shadow or connection rays.
+/// intersect, shade, advance and the shade's shadow or connection rays; `intersect_shade`, where
+/// the pass has one, is intersect and shade in one dispatch.
 struct SubpathPass {
     megakernel: &'static str,
     generate: &'static str,
     shade: &'static str,
+    intersect_shade: Option<&'static str>,
     shadow: &'static str,
 }
 
+/// How a subpath pass runs.
+#[derive(Clone, Copy, PartialEq)]
+enum PassKernel {
+    Megakernel,
+    Wavefront,
+    /// The wavefront with intersect and shade fused (`SubpathPass::intersect_shade`).
+    FusedWavefront,
+}
+
 impl SubpathPass {
-    /// Its stages as one kernel or the other, and whether each writes indirect dispatch sizes.
-    fn stages(&self, megakernel: bool) -> Vec<(&'static str, bool)> {
-        if megakernel {
-            return vec![(self.megakernel, false)];
+    /// Its stages, and whether each writes indirect dispatch sizes.
+    fn stages(&self, kernel: PassKernel) -> Vec<(&'static str, bool)> {
+        match (kernel, self.intersect_shade) {
+            (PassKernel::Megakernel, _) => vec![(self.megakernel, false)],
+            (PassKernel::FusedWavefront, Some(fused)) => vec![(self.generate, true), (fused, false), ("advance", true), (self.shadow, false)],
+            _ => vec![(self.generate, true), ("intersect", false), (self.shade, false), ("advance", true), (self.shadow, false)],
         }
-        vec![(self.generate, true), ("intersect", false), (self.shade, false), ("advance", true), (self.shadow, false)]
+    }
+
+    /// The stages that trace and shade one bounce, in order.
+    fn bounce(&self, kernel: PassKernel) -> Vec<&'static str> {
+        match (kernel, self.intersect_shade) {
+            (PassKernel::FusedWavefront, Some(fused)) => vec![fused],
+            _ => vec!["intersect", self.shade],
+        }
     }
 }
 
 /// Path tracing's paths.
-const PT_PATHS: SubpathPass = SubpathPass { megakernel: "megakernel", generate: "generate", shade: "shade", shadow: "shadow" };
+const PT_PATHS: SubpathPass = SubpathPass { megakernel: "megakernel", generate: "generate", shade: "shade", intersect_shade: None, shadow: "shadow" };
 /// Light subpaths (light tracing, and the first pass of BDPT, VCM, PPM).
-const LIGHT_SUBPATHS: SubpathPass = SubpathPass { megakernel: "megakernel_light", generate: "generate_light", shade: "shade_light", shadow: "connect" };
+const LIGHT_SUBPATHS: SubpathPass = SubpathPass { megakernel: "megakernel_light", generate: "generate_light", shade: "shade_light", intersect_shade: None, shadow: "connect" };
 /// BDPT's (VCM's, PPM's) camera subpaths.
-const CAMERA_SUBPATHS: SubpathPass = SubpathPass { megakernel: "megakernel_camera", generate: "generate_camera", shade: "shade_camera", shadow: "connect" };
+const CAMERA_SUBPATHS: SubpathPass =
+    SubpathPass { megakernel: "megakernel_camera", generate: "generate_camera", shade: "shade_camera", intersect_shade: Some("intersect_shade_camera"), shadow: "connect" };
 
 /// The smallest image `Kernel::Auto` traces with the megakernel.
 const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
@@ -72,10 +94,10 @@ fn stage_list(integrator: Integrator, kernel: Kernel) -> Vec<(&'static str, bool
     // The light vertex cache's index (`--connections cache` only).
     const CACHE: [(&str, bool); 2] = [("cache_light_vertices", false), ("index_light_vertices", false)];
     const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
-    let light = LIGHT_SUBPATHS.stages(light_megakernel(kernel));
-    let camera = CAMERA_SUBPATHS.stages(camera_megakernel(kernel));
+    let light = LIGHT_SUBPATHS.stages(light_kernel(kernel));
+    let camera = CAMERA_SUBPATHS.stages(camera_kernel(kernel));
     let mut list = match integrator {
-        Integrator::Pt => [PT_PATHS.stages(camera_megakernel(kernel)), vec![("accumulate", false)]].concat(),
+        Integrator::Pt => [PT_PATHS.stages(camera_kernel(kernel)), vec![("accumulate", false)]].concat(),
         Integrator::Lt => [light, vec![("splat", false)]].concat(),
         Integrator::Bdpt => [light, CACHE.to_vec(), camera, vec![("splat", false)]].concat(),
         Integrator::Vcm | Integrator::Ppm => [light, CACHE.to_vec(), GRID.to_vec(), camera, vec![("splat", false)]].concat(),
@@ -85,14 +107,22 @@ fn stage_list(integrator: Integrator, kernel: Kernel) -> Vec<(&'static str, bool
     list
 }
 
-/// Light subpaths by the megakernel (`kernel` resolved: never `Auto`).
-fn light_megakernel(kernel: Kernel) -> bool {
-    matches!(kernel, Kernel::Megakernel | Kernel::Mixed)
+/// How light subpaths run (`kernel` resolved: never `Auto`).
+fn light_kernel(kernel: Kernel) -> PassKernel {
+    match kernel {
+        Kernel::Megakernel | Kernel::Mixed => PassKernel::Megakernel,
+        _ => PassKernel::Wavefront,
+    }
 }
 
-/// Camera subpaths (path tracing's paths) by the megakernel.
-fn camera_megakernel(kernel: Kernel) -> bool {
-    kernel == Kernel::Megakernel
+/// How camera subpaths (path tracing's paths) run: the mixed kernel's camera wavefront fuses
+/// intersect and shade where the pass has such a stage (BDPT's, VCM's, PPM's camera subpaths).
+fn camera_kernel(kernel: Kernel) -> PassKernel {
+    match kernel {
+        Kernel::Megakernel => PassKernel::Megakernel,
+        Kernel::Mixed => PassKernel::FusedWavefront,
+        _ => PassKernel::Wavefront,
+    }
 }
 
 /// Buckets of vertex merging's hash grid for a batch of `b` light subpaths: a power of two near
@@ -481,12 +511,12 @@ impl Renderer {
 
     /// How this renderer dispatches its subpath passes, for reports.
     pub fn kernel_name(&self) -> &'static str {
-        let name = |mega: bool| if mega { "megakernel" } else { "wavefront" };
+        let name = |k: PassKernel| if k == PassKernel::Megakernel { "megakernel" } else { "wavefront" };
         match (self.settings.integrator, self.kernel) {
-            (Integrator::Pt, k) => name(camera_megakernel(k)),
-            (Integrator::Lt, k) => name(light_megakernel(k)),
-            (_, Kernel::Mixed) => "mixed: light megakernel, camera wavefront",
-            (_, k) => name(k == Kernel::Megakernel),
+            (Integrator::Pt, k) => name(camera_kernel(k)),
+            (Integrator::Lt, k) => name(light_kernel(k)),
+            (_, Kernel::Mixed) => "mixed: light megakernel, camera wavefront (intersect and shade fused)",
+            (_, k) => name(camera_kernel(k)),
         }
     }
 
@@ -546,12 +576,12 @@ impl Renderer {
         let groups = size.div_ceil(WORKGROUP);
         match self.settings.integrator {
             Integrator::Pt => {
-                self.subpaths(enc, pending, params_offset, size, &PT_PATHS, camera_megakernel(self.kernel));
+                self.subpaths(enc, pending, params_offset, size, &PT_PATHS, camera_kernel(self.kernel));
                 self.stage(enc, "accumulate", 0, params_offset, Dispatch::Direct(groups));
             }
-            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_megakernel(self.kernel)),
+            Integrator::Lt => self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_kernel(self.kernel)),
             Integrator::Bdpt | Integrator::Vcm | Integrator::Ppm => {
-                self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_megakernel(self.kernel));
+                self.subpaths(enc, pending, params_offset, size, &LIGHT_SUBPATHS, light_kernel(self.kernel));
                 if self.pipelines.contains_key("cache_light_vertices") {
                     self.stage(enc, "cache_light_vertices", 0, params_offset, Dispatch::Direct(1));
                     self.stage(enc, "index_light_vertices", 0, params_offset, Dispatch::Direct(groups));
@@ -562,7 +592,7 @@ impl Renderer {
                     self.stage(enc, "grid_scatter", 0, params_offset, Dispatch::Direct(groups));
                     self.stage(enc, "grid_sort", 0, params_offset, Dispatch::Direct(self.globals.merge_cells.div_ceil(WORKGROUP)));
                 }
-                self.subpaths(enc, pending, params_offset, size, &CAMERA_SUBPATHS, camera_megakernel(self.kernel));
+                self.subpaths(enc, pending, params_offset, size, &CAMERA_SUBPATHS, camera_kernel(self.kernel));
             }
         }
     }
@@ -579,9 +609,9 @@ impl Renderer {
         params_offset: u32,
         size: u32,
         pass: &SubpathPass,
-        megakernel: bool,
+        kernel: PassKernel,
     ) {
-        if megakernel {
+        if kernel == PassKernel::Megakernel {
             // The slot counter starts at 0 for each megakernel.
             enc.clear_buffer(&self.counters, (layout::Q_SLOTS * 4) as u64, Some(4));
             // Twice the runs a batch needs, so that either of a CPU adapter's threads can take
@@ -600,8 +630,9 @@ impl Renderer {
                 }
             }
             let parity = bounce % 2;
-            self.stage(enc, "intersect", parity, params_offset, Dispatch::Indirect(0));
-            self.stage(enc, pass.shade, parity, params_offset, Dispatch::Indirect(0));
+            for name in pass.bounce(kernel) {
+                self.stage(enc, name, parity, params_offset, Dispatch::Indirect(0));
+            }
             self.stage(enc, "advance", parity, params_offset, Dispatch::Direct(1));
             self.stage(enc, pass.shadow, parity, params_offset, Dispatch::Indirect(12));
         }
