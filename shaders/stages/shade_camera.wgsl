@@ -12,4 +12,3 @@ fn shade_camera(@builtin(global_invocation_id) gid: vec3u) {
         queue_subpath(p, path);
     }
 }
-

@@ -59,11 +59,13 @@ enum PassKernel {
 impl SubpathPass {
     /// Its stages, and whether each writes indirect dispatch sizes.
     fn stages(&self, kernel: PassKernel) -> Vec<(&'static str, bool)> {
-        match (kernel, self.intersect_shade) {
-            (PassKernel::Megakernel, _) => vec![(self.megakernel, false)],
-            (PassKernel::FusedWavefront, Some(fused)) => vec![(self.generate, true), (fused, false), ("advance", true), (self.shadow, false)],
-            _ => vec![(self.generate, true), ("intersect", false), (self.shade, false), ("advance", true), (self.shadow, false)],
+        if kernel == PassKernel::Megakernel {
+            return vec![(self.megakernel, false)];
         }
+        let mut list = vec![(self.generate, true)];
+        list.extend(self.bounce(kernel).into_iter().map(|name| (name, false)));
+        list.extend([("advance", true), (self.shadow, false)]);
+        list
     }
 
     /// The stages that trace and shade one bounce, in order.
@@ -91,20 +93,26 @@ const MEGAKERNEL_MIN_PIXELS: u64 = 64 * 64;
 /// subpath pass as its megakernel or as the wavefront's stages, as `kernel` (resolved) says.
 fn stage_list(integrator: Integrator, kernel: Kernel) -> Vec<(&'static str, bool)> {
     // VCM and PPM: the light vertices sorted into the hash grid before the camera subpaths start.
-    // The light vertex cache's index (`--connections cache` only).
-    const CACHE: [(&str, bool); 2] = [("cache_light_vertices", false), ("index_light_vertices", false)];
     const GRID: [(&str, bool); 4] = [("grid_count", false), ("grid_scan", false), ("grid_scatter", false), ("grid_sort", false)];
     let light = LIGHT_SUBPATHS.stages(light_kernel(kernel));
     let camera = CAMERA_SUBPATHS.stages(camera_kernel(kernel));
     let mut list = match integrator {
         Integrator::Pt => [PT_PATHS.stages(camera_kernel(kernel)), vec![("accumulate", false)]].concat(),
         Integrator::Lt => [light, vec![("splat", false)]].concat(),
-        Integrator::Bdpt => [light, CACHE.to_vec(), camera, vec![("splat", false)]].concat(),
-        Integrator::Vcm | Integrator::Ppm => [light, CACHE.to_vec(), GRID.to_vec(), camera, vec![("splat", false)]].concat(),
+        Integrator::Bdpt => [light, cache_stages(), camera, vec![("splat", false)]].concat(),
+        Integrator::Vcm | Integrator::Ppm => [light, cache_stages(), GRID.to_vec(), camera, vec![("splat", false)]].concat(),
     };
     let mut seen = std::collections::HashSet::new();
     list.retain(|(name, _)| seen.insert(*name));
     list
+}
+
+/// The light vertex cache's index, built between the light and camera passes; only with
+/// `--connections cache` (the renderer builds them for that alone).
+const CACHE_STAGES: [&str; 2] = ["cache_light_vertices", "index_light_vertices"];
+
+fn cache_stages() -> Vec<(&'static str, bool)> {
+    CACHE_STAGES.iter().map(|&name| (name, false)).collect()
 }
 
 /// How light subpaths run (`kernel` resolved: never `Auto`).
@@ -439,7 +447,7 @@ impl Renderer {
         };
         let mut pipelines = HashMap::new();
         for (name, control) in stage_list(integrator, kernel) {
-            if matches!(name, "cache_light_vertices" | "index_light_vertices") && !cache {
+            if CACHE_STAGES.contains(&name) && !cache {
                 continue; // only the stages the settings need
             }
             let p = stage(name, if control { &with_control } else { &plain }, control)?;
