@@ -15,7 +15,7 @@
 use super::memory::{recycle, vec_huge};
 use super::wide;
 use super::{Bvh, INTERSECTION_COST, MAX_DEPTH, TRAVERSAL_COST};
-use glam::{Vec3, Vec4};
+use glam::{Vec3, Vec3A, Vec3Swizzles, Vec4};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -68,12 +68,15 @@ impl Aabb {
         self.lo = self.lo.min(p);
         self.hi = self.hi.max(p);
     }
+    /// 2 (dx dy + dy dz + dz dx), summed in that order, in SIMD lanes (the swept nodes compute
+    /// two per primitive).
+    #[inline(always)]
     fn area(&self) -> f32 {
-        let d = self.hi - self.lo;
+        let d = Vec3A::from_vec4(self.hi - self.lo);
         if d.x < 0.0 {
             0.0
         } else {
-            2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
+            2.0 * (d * d.yzx()).element_sum()
         }
     }
 }
@@ -452,6 +455,7 @@ fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
         *k = (ordered as u64) << 32 | i as u64;
     }
     let keys = &mut keys[..n];
+    let mut moved = false;
     for i in 1..n {
         let key = keys[i];
         let mut j = i;
@@ -459,16 +463,20 @@ fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
             keys[j] = keys[j - 1];
             j -= 1;
         }
+        moved |= j != i;
         keys[j] = key;
     }
-    let mut sorted = [std::mem::MaybeUninit::<Prim>::uninit(); SWEEP_MAX];
-    for (s, &k) in sorted.iter_mut().zip(keys.iter()) {
-        s.write(prims[k as u32 as usize]);
-    }
-    // An element-wise copy: `copy_from_slice` of a run this short is a call into memcpy.
-    for (p, s) in prims.iter_mut().zip(sorted.iter()) {
-        // SAFETY: the first n entries were written above, and prims has n.
-        *p = unsafe { s.assume_init() };
+    // A child of a node swept on the same axis arrives sorted: nothing to gather.
+    if moved {
+        let mut sorted = [std::mem::MaybeUninit::<Prim>::uninit(); SWEEP_MAX];
+        for (s, &k) in sorted.iter_mut().zip(keys.iter()) {
+            s.write(prims[k as u32 as usize]);
+        }
+        // An element-wise copy: `copy_from_slice` of a run this short is a call into memcpy.
+        for (p, s) in prims.iter_mut().zip(sorted.iter()) {
+            // SAFETY: the first n entries were written above, and prims has n.
+            *p = unsafe { s.assume_init() };
+        }
     }
     let mut right_area = [0f32; SWEEP_MAX];
     let mut acc = Aabb::EMPTY;
