@@ -7,35 +7,38 @@ var<private> inline_lane: u32;
 var<private> inline_connections: u32;
 
 // Connection rays of light tracing and BDPT: queued by the shade stages, traced by `connect`.
+// A non-finite contribution and a full queue (sized on the host so that it never fills) are
+// counted at one atomic site: a CPU adapter runs each site as a loop over its lanes, taken or not.
 fn push_connection(r: ConnectionRay) {
-    if !is_finite3(r.contrib) || !(max3(r.contrib) > 0.0) {
-        if !is_finite3(r.contrib) {
-            atomicAdd(&stats[S_NONFINITE], 1u);
+    var counter = S_NONFINITE;
+    if is_finite3(r.contrib) {
+        if !(max3(r.contrib) > 0.0) {
+            return;
         }
-        return;
-    }
-    if INLINE_CONNECTIONS {
-        inline_connections += 1u;
-        if trace(r.origin, r.dir, CONNECTION_T_MAX, true, inline_lane).tri == MISS {
-            splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
+        if INLINE_CONNECTIONS {
+            inline_connections += 1u;
+            if trace(r.origin, r.dir, CONNECTION_T_MAX, true, inline_lane).tri == MISS {
+                splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
+            }
+            return;
         }
-        return;
+        let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
+        if k < arrayLength(&shadow_rays) {
+            // Member by member: lavapipe stores each member written (a lane loop per word), and
+            // only the strategy images read s, t and the weight.
+            shadow_rays[k].origin = r.origin;
+            shadow_rays[k].dir = r.dir;
+            shadow_rays[k].pixel = r.pixel;
+            shadow_rays[k].contrib = r.contrib;
+            if STRATEGY_IMAGES {
+                shadow_rays[k].strategy = r.strategy;
+                shadow_rays[k].mis_weight = r.mis_weight;
+            }
+            return;
+        }
+        counter = S_OVERFLOW;
     }
-    let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
-    if k >= arrayLength(&shadow_rays) {
-        atomicAdd(&stats[S_OVERFLOW], 1u); // sized on the host so this never happens
-        return;
-    }
-    // Member by member: lavapipe stores each member written (a lane loop per word), and only the
-    // strategy images read s, t and the weight.
-    shadow_rays[k].origin = r.origin;
-    shadow_rays[k].dir = r.dir;
-    shadow_rays[k].pixel = r.pixel;
-    shadow_rays[k].contrib = r.contrib;
-    if STRATEGY_IMAGES {
-        shadow_rays[k].strategy = r.strategy;
-        shadow_rays[k].mis_weight = r.mis_weight;
-    }
+    atomicAdd(&stats[counter], 1u);
 }
 
 // Unnormalised direction from p (offset off its surface) to q (offset off its own): t in (0, 1).

@@ -24,15 +24,15 @@ fn acc_add(acc: u32, i: u32, v: u32) -> u32 {
     return atomicAdd(&strategy_accum[i], v);
 }
 
-// key: the dither's hash key of this pixel channel (splat_rgb).
-fn fixed_add(acc: u32, base: u32, key: u32, v: f32) {
+// key: the dither's hash key of this pixel channel (splat_rgb). Returns 1 where the value is
+// beyond the range (nothing added), for splat_rgb to count.
+fn fixed_add(acc: u32, base: u32, key: u32, v: f32) -> u32 {
     if !(v > 0.0) {
-        return;
+        return 0u;
     }
     let x = v * globals.splat_scale;
     if !(x < 0.5 * TWO32 * TWO32) {
-        atomicAdd(&stats[S_OVERFLOW], 1u);
-        return;
+        return 1u;
     }
     let hi = floor(x / TWO32);
     let u = f32(pcg_hash(bitcast<u32>(x) ^ pcg_hash(key)) >> 8u) * (1.0 / 16777216.0);
@@ -47,20 +47,27 @@ fn fixed_add(acc: u32, base: u32, key: u32, v: f32) {
     if h > 0u {
         acc_add(acc, base + 1u, h);
     }
+    return 0u;
 }
 
+// A non-finite contribution and overflowing channels are counted by one atomic at the end: a
+// CPU adapter runs every atomic site as a loop over its lanes, taken or not.
 fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
-    if !is_finite3(c) {
-        atomicAdd(&stats[S_NONFINITE], 1u);
-        return;
+    var counter = S_NONFINITE;
+    var n = 1u;
+    if is_finite3(c) {
+        // The dither hashes the value, pixel and channel, never the pass layer (slot / W·H) the
+        // batch size decides: the same contribution rounds alike in any batch. One integer
+        // division per splat, not per channel (a CPU adapter divides lane by lane).
+        let key = (slot % (globals.width * globals.height)) * 6u + acc * 0x9e3779b9u;
+        counter = S_OVERFLOW;
+        n = fixed_add(acc, 6u * slot, key, c.x);
+        n += fixed_add(acc, 6u * slot + 2u, key + 2u, c.y);
+        n += fixed_add(acc, 6u * slot + 4u, key + 4u, c.z);
     }
-    // The dither hashes the value, pixel and channel, never the pass layer (slot / W·H) the
-    // batch size decides: the same contribution rounds alike in any batch. One integer division
-    // per splat, not per channel (a CPU adapter divides lane by lane).
-    let key = (slot % (globals.width * globals.height)) * 6u + acc * 0x9e3779b9u;
-    fixed_add(acc, 6u * slot, key, c.x);
-    fixed_add(acc, 6u * slot + 2u, key + 2u, c.y);
-    fixed_add(acc, 6u * slot + 4u, key + 4u, c.z);
+    if n > 0u {
+        atomicAdd(&stats[counter], n);
+    }
 }
 
 // Connection strategy images kept: Σ_{d ≤ depth} (d + 2).
