@@ -12,6 +12,13 @@ the first camera node, box pixel filter); anything else is refused with a messag
 Both renderers' images are compared with one long reference (Mitsuba, two independent halves
 whose difference also estimates the reference's own noise, which is subtracted); relMSE is
 Duality's metric: mean over pixels and channels of (x − r)² / (r² + 0.01).
+
+Every Mitsuba render draws its chunks' seeds from a range of its own (`SEEDS`): a timed image
+that shared chunks with the reference would be correlated with it and its error read too low.
+Each renderer's seconds are split into `--slices` slices run in turn (Mitsuba's, then each
+Duality integrator's, then again), and each renderer's slices are averaged weighted by their
+samples: this machine's throughput drifts by tens of per cent within minutes, and interleaving
+gives every renderer the same phases.
 """
 import argparse
 import base64
@@ -168,17 +175,23 @@ def read_exr(mi, p):
     return np.array(mi.Bitmap(p).convert(mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32))[:, :, :3].astype(np.float64)
 
 
+# Mitsuba's seed ranges: chunk n of a render started at `seed` uses seed + n (n < SEEDS).
+SEEDS = 10**6
+
+
 def mitsuba_for(mi, scene, seconds, seed, chunk=32, integrator=None):
-    """Renders chunks of `chunk` spp (different seeds) until `seconds` are spent, as Duality's
-    --time does; the first chunk compiles Mitsuba's kernel and is not counted (nor is it in
-    Duality, whose timer starts after its pipelines are built). `integrator`: the scene's
-    (`path`) when None."""
-    mi.render(scene, integrator=integrator, spp=chunk, seed=seed + 10**6)
+    """Renders chunks of `chunk` spp (seeds seed, seed + 1, …, fewer than SEEDS) until `seconds`
+    are spent, as Duality's --time does; a first chunk (seed − 1, from the range below) compiles
+    Mitsuba's kernel and is not counted (nor is it in Duality, whose timer starts after its
+    pipelines are built). `integrator`: the scene's (`path`) when None."""
+    mi.render(scene, integrator=integrator, spp=chunk, seed=seed - 1)
     acc, n, t0 = None, 0, time.perf_counter()
     while time.perf_counter() - t0 < seconds:
         img = np.array(mi.render(scene, integrator=integrator, spp=chunk, seed=seed + n), dtype=np.float64)[:, :, :3]
         acc = img if acc is None else acc + img
         n += 1
+        if n >= SEEDS - 1:
+            sys.exit("error: a Mitsuba render ran out of its seed range")
     return acc / n, n * chunk, time.perf_counter() - t0
 
 
@@ -192,6 +205,7 @@ def main():
     ap.add_argument("--max-depth", type=int, default=32)
     ap.add_argument("--reference-factor", type=float, default=8, help="reference time = factor × seconds (two halves)")
     ap.add_argument("--integrators", default="pt,bdpt")
+    ap.add_argument("--slices", type=int, default=4, help="each renderer's seconds in this many interleaved slices")
     ap.add_argument("--mitsuba-integrators", default="path,ptracer",
                     help="Mitsuba's integrators to time (path first: the reference and the × Mitsuba column use it)")
     a = ap.parse_args()
@@ -209,30 +223,42 @@ def main():
     print(f"mitsuba     {mi.__version__} ({mi.variant()}; {', '.join(mitsuba_integrators)})")
 
     half = a.reference_factor * a.seconds / 2
-    ref_a, spp_a, _ = mitsuba_for(mi, scene, half, 101)
-    ref_b, spp_b, _ = mitsuba_for(mi, scene, half, 202)
+    ref_a, spp_a, _ = mitsuba_for(mi, scene, half, 1 * SEEDS + 1)
+    ref_b, spp_b, _ = mitsuba_for(mi, scene, half, 2 * SEEDS + 1)
     ref = 0.5 * (ref_a + ref_b)
     ref_noise = two_half_rel_mse(ref_a, ref_b)
     print(f"reference   Mitsuba, {spp_a + spp_b} spp in two halves; its own relMSE ≈ {ref_noise:.3g} (subtracted below)")
+    slices = max(1, a.slices)
+    print(f"timing      {slices} interleaved slices of {a.seconds / slices:g} s per renderer")
 
-    rows = []
-    for name in mitsuba_integrators:
-        integrator = None if name == "path" else mi.load_dict({"type": name, "max_depth": a.max_depth + 1})
-        img, spp, secs = mitsuba_for(mi, scene, a.seconds, 303, integrator=integrator)
-        rows.append((f"mitsuba {name}", spp, secs, rel_mse(img, ref) - ref_noise))
+    # name → [Σ spp · image, Σ spp, Σ seconds] over the slices.
+    acc = {}
+    def add(name, img, spp, secs):
+        s = acc.setdefault(name, [0.0, 0, 0.0])
+        s[0] = s[0] + spp * img
+        s[1] += spp
+        s[2] += secs
+    integrators = {name: None if name == "path" else mi.load_dict({"type": name, "max_depth": a.max_depth + 1})
+                   for name in mitsuba_integrators}
     with tempfile.TemporaryDirectory() as tmp:
-        for integ in a.integrators.split(","):
-            out = os.path.join(tmp, f"{integ}.exr")
-            cmd = [a.duality, "render", a.scene, "-o", out, "--width", str(a.width), "--height", str(a.height),
-                   "--integrator", integ, "--max-depth", str(a.max_depth), "--time", str(a.seconds), "--seed", "404"]
-            res = subprocess.run(cmd, capture_output=True, text=True)
-            if res.returncode != 0:
-                sys.exit(f"error: {' '.join(cmd)} failed:\n{res.stderr}")
-            m = re.search(r", (\d+) spp, \w+\) in ([\d.]+) s", res.stderr)
-            if not m:
-                sys.exit(f"error: cannot read the spp and time from Duality's output:\n{res.stderr}")
-            spp, secs = int(m.group(1)), float(m.group(2))
-            rows.append((f"duality {integ}", spp, secs, rel_mse(read_exr(mi, out), ref) - ref_noise))
+        for k in range(slices):
+            for j, name in enumerate(mitsuba_integrators):
+                seed = (3 + j * slices + k) * SEEDS + 1
+                img, spp, secs = mitsuba_for(mi, scene, a.seconds / slices, seed, integrator=integrators[name])
+                add(f"mitsuba {name}", img, spp, secs)
+            for integ in a.integrators.split(","):
+                out = os.path.join(tmp, f"{integ}-{k}.exr")
+                cmd = [a.duality, "render", a.scene, "-o", out, "--width", str(a.width), "--height", str(a.height),
+                       "--integrator", integ, "--max-depth", str(a.max_depth), "--time", str(a.seconds / slices),
+                       "--seed", str(404 + k)]
+                res = subprocess.run(cmd, capture_output=True, text=True)
+                if res.returncode != 0:
+                    sys.exit(f"error: {' '.join(cmd)} failed:\n{res.stderr}")
+                m = re.search(r", (\d+) spp, \w+\) in ([\d.]+) s", res.stderr)
+                if not m:
+                    sys.exit(f"error: cannot read the spp and time from Duality's output:\n{res.stderr}")
+                add(f"duality {integ}", read_exr(mi, out), int(m.group(1)), float(m.group(2)))
+    rows = [(name, spp, secs, rel_mse(sum_img / spp, ref) - ref_noise) for name, (sum_img, spp, secs) in acc.items()]
     mit = rows[0][3]
     errs = dict((name, err) for name, _, _, err in rows)
     # Like for like: light tracing against Mitsuba's particle tracer, the rest against its path
