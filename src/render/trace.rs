@@ -131,3 +131,40 @@ pub fn light_queries(gpu: &Gpu, scene: &SceneGpu, queries: &[LightQuery]) -> Res
     }
     Ok(out)
 }
+
+/// What `splat_queries` leaves: every fixed-point counter (6 per slot: lo, hi per channel) and
+/// the stats counters.
+pub struct SplatResult {
+    pub accum: Vec<u32>,
+    pub stats: Vec<u32>,
+}
+
+/// Splats contributions through the renderer's own `splat_rgb` (shaders/splat.wgsl) into `slots`
+/// zeroed slots at fixed-point scale `splat_scale`, one query per invocation
+/// (shaders/tests/splat_probe.wgsl): query i adds `c` to slot `slot`.
+pub fn splat_queries(gpu: &Gpu, width: u32, height: u32, splat_scale: f32, slots: u32, queries: &[([f32; 3], u32)]) -> Result<SplatResult> {
+    let device = &gpu.device;
+    let globals = Globals { width, height, splat_scale, max_passes: 1, strategy_depth: u32::MAX, ..Default::default() };
+    let src = shader::compose(&["types", "math", "rng", "splat", "tests/splat_probe"]);
+    let layout = probe_layout(device, "splat probe", &[true, true, false, false, false]);
+    let pipeline = probe_pipeline(gpu, "splat_probe", &src, &[Some(&layout)], &[])?;
+    let q: Vec<[f32; 4]> = queries.iter().map(|(c, slot)| [c[0], c[1], c[2], f32::from_bits(*slot)]).collect();
+    let g = storage_buffer(device, "probe globals", std::slice::from_ref(&globals), wgpu::BufferUsages::empty());
+    let q = storage_buffer(device, "splat queries", &q, wgpu::BufferUsages::empty());
+    let accum = storage_buffer(device, "probe splats", &vec![0u32; 6 * slots as usize], wgpu::BufferUsages::empty());
+    let strategy = storage_buffer(device, "probe strategy splats", &[0u32; 6], wgpu::BufferUsages::empty());
+    let stats = storage_buffer(device, "probe stats", &[0u32; layout::S_COUNT], wgpu::BufferUsages::empty());
+    let group = bind_all(device, "splat probe", &layout, &[&g, &q, &accum, &strategy, &stats]);
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        pass.dispatch_workgroups((queries.len() as u32).div_ceil(WORKGROUP).max(1), 1, 1);
+    }
+    gpu.queue.submit([enc.finish()]);
+    Ok(SplatResult {
+        accum: readback::read(device, &gpu.queue, &accum, 6 * slots as usize)?,
+        stats: readback::read(device, &gpu.queue, &stats, layout::S_COUNT)?,
+    })
+}
