@@ -38,6 +38,21 @@ fn probe_pipeline(gpu: &Gpu, entry: &str, src: &str, layouts: &[Option<&wgpu::Bi
     })
 }
 
+/// One dispatch of a test kernel over `invocations` invocations with `groups` bound in order,
+/// submitted (results are read back by the caller).
+fn dispatch_probe(gpu: &Gpu, pipeline: &wgpu::ComputePipeline, groups: &[&wgpu::BindGroup], invocations: u32) {
+    let mut enc = gpu.device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_compute_pass(&Default::default());
+        pass.set_pipeline(pipeline);
+        for (i, g) in groups.iter().enumerate() {
+            pass.set_bind_group(i as u32, *g, &[]);
+        }
+        pass.dispatch_workgroups(invocations.div_ceil(WORKGROUP).max(1), 1, 1);
+    }
+    gpu.queue.submit([enc.finish()]);
+}
+
 pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<Hit>> {
     let device = &gpu.device;
     let globals = Globals { tri_count: scene.tri_count, ..Default::default() };
@@ -52,18 +67,9 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
     let ray_buf = storage_buffer(device, "test rays", rays, wgpu::BufferUsages::empty());
     let hit_buf = storage_buffer(device, "test hits", &vec![Hit::default(); rays.len()], wgpu::BufferUsages::empty());
     let group = bind_all(device, "test rays", &io_layout, &[&ray_buf, &hit_buf]);
-    let mut enc = device.create_command_encoder(&Default::default());
-    {
-        let mut pass = enc.begin_compute_pass(&Default::default());
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &scene.bind_group, &[]);
-        pass.set_bind_group(1, &group, &[]);
-        let groups = (rays.len() as u32).div_ceil(WORKGROUP);
-        let max = gpu.limits.max_compute_workgroups_per_dimension;
-        anyhow::ensure!(groups <= max, "{} rays exceed one dispatch", rays.len());
-        pass.dispatch_workgroups(groups.max(1), 1, 1);
-    }
-    gpu.queue.submit([enc.finish()]);
+    let groups = (rays.len() as u32).div_ceil(WORKGROUP);
+    anyhow::ensure!(groups <= gpu.limits.max_compute_workgroups_per_dimension, "{} rays exceed one dispatch", rays.len());
+    dispatch_probe(gpu, &pipeline, &[&scene.bind_group, &group], rays.len() as u32);
     readback::read(device, &gpu.queue, &hit_buf, rays.len())
 }
 
@@ -80,14 +86,7 @@ pub fn bsdf_queries(gpu: &Gpu, material: &layout::Material, queries: &[BsdfQuery
         let q = storage_buffer(device, "bsdf queries", chunk, wgpu::BufferUsages::empty());
         let r = storage_buffer(device, "bsdf results", &vec![BsdfResult::default(); chunk.len()], wgpu::BufferUsages::empty());
         let group = bind_all(device, "bsdf probe", &layout, &[&mat, &q, &r]);
-        let mut enc = device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &group, &[]);
-            pass.dispatch_workgroups((chunk.len() as u32).div_ceil(WORKGROUP), 1, 1);
-        }
-        gpu.queue.submit([enc.finish()]);
+        dispatch_probe(gpu, &pipeline, &[&group], chunk.len() as u32);
         out.extend(readback::read::<BsdfResult>(device, &gpu.queue, &r, chunk.len())?);
     }
     Ok(out)
@@ -118,15 +117,7 @@ pub fn light_queries(gpu: &Gpu, scene: &SceneGpu, queries: &[LightQuery]) -> Res
         let q = storage_buffer(device, "light queries", chunk, wgpu::BufferUsages::empty());
         let r = storage_buffer(device, "light results", &vec![LightResult::default(); chunk.len()], wgpu::BufferUsages::empty());
         let group = bind_all(device, "light probe", &io_layout, &[&q, &r]);
-        let mut enc = device.create_command_encoder(&Default::default());
-        {
-            let mut pass = enc.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &scene.bind_group, &[]);
-            pass.set_bind_group(1, &group, &[]);
-            pass.dispatch_workgroups((chunk.len() as u32).div_ceil(WORKGROUP), 1, 1);
-        }
-        gpu.queue.submit([enc.finish()]);
+        dispatch_probe(gpu, &pipeline, &[&scene.bind_group, &group], chunk.len() as u32);
         out.extend(readback::read::<LightResult>(device, &gpu.queue, &r, chunk.len())?);
     }
     Ok(out)
@@ -144,7 +135,7 @@ pub struct SplatResult {
 /// (shaders/tests/splat_probe.wgsl): query i adds `c` to slot `slot`.
 pub fn splat_queries(gpu: &Gpu, width: u32, height: u32, splat_scale: f32, slots: u32, queries: &[([f32; 3], u32)]) -> Result<SplatResult> {
     let device = &gpu.device;
-    let globals = Globals { width, height, splat_scale, max_passes: 1, strategy_depth: u32::MAX, ..Default::default() };
+    let globals = Globals { width, height, splat_scale, ..Default::default() };
     let src = shader::compose(&["types", "math", "rng", "splat", "tests/splat_probe"]);
     let layout = probe_layout(device, "splat probe", &[true, true, false, false, false]);
     let pipeline = probe_pipeline(gpu, "splat_probe", &src, &[Some(&layout)], &[])?;
@@ -155,14 +146,7 @@ pub fn splat_queries(gpu: &Gpu, width: u32, height: u32, splat_scale: f32, slots
     let strategy = storage_buffer(device, "probe strategy splats", &[0u32; 6], wgpu::BufferUsages::empty());
     let stats = storage_buffer(device, "probe stats", &[0u32; layout::S_COUNT], wgpu::BufferUsages::empty());
     let group = bind_all(device, "splat probe", &layout, &[&g, &q, &accum, &strategy, &stats]);
-    let mut enc = device.create_command_encoder(&Default::default());
-    {
-        let mut pass = enc.begin_compute_pass(&Default::default());
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &group, &[]);
-        pass.dispatch_workgroups((queries.len() as u32).div_ceil(WORKGROUP).max(1), 1, 1);
-    }
-    gpu.queue.submit([enc.finish()]);
+    dispatch_probe(gpu, &pipeline, &[&group], queries.len() as u32);
     Ok(SplatResult {
         accum: readback::read(device, &gpu.queue, &accum, 6 * slots as usize)?,
         stats: readback::read(device, &gpu.queue, &stats, layout::S_COUNT)?,
