@@ -89,27 +89,6 @@ fn strategy_image_total() -> u32 {
     return n + d * (d + 1u) / 2u;
 }
 
-// Reads and clears one pixel's fixed-point sum: the pass's value.
-fn take_fixed(acc: u32, slot: u32) -> vec3f {
-    var v = vec3f(0.0);
-    for (var c = 0u; c < 3u; c++) {
-        var lo: u32;
-        var hi: u32;
-        if acc == ACC_SPLAT {
-            lo = atomicExchange(&splat_accum[6u * slot + 2u * c], 0u);
-            hi = atomicExchange(&splat_accum[6u * slot + 2u * c + 1u], 0u);
-        } else {
-            lo = atomicExchange(&strategy_accum[6u * slot + 2u * c], 0u);
-            hi = atomicExchange(&strategy_accum[6u * slot + 2u * c + 1u], 0u);
-        }
-        if hi >= 0x80000000u {
-            atomicAdd(&stats[S_OVERFLOW], 1u);
-        }
-        v[c] = f32(hi) * (TWO32 / globals.splat_scale) + f32(lo) / globals.splat_scale;
-    }
-    return v;
-}
-
 fn add_sample(px: FilmPixel, v: vec3f) -> FilmPixel {
     return FilmPixel(px.sum + vec4f(v, 1.0), px.sum_sq + vec4f(v * v, 1.0));
 }

@@ -646,6 +646,23 @@ impl Renderer {
         }
     }
 
+    /// The splat stage for the `passes` whole passes just encoded (their parameters at
+    /// `params_offset`), then the fill that clears their counters for the next ones (the stage
+    /// reads them with plain loads, stages/splat.wgsl). Light tracing, BDPT and VCM only.
+    fn encode_splat(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32, passes: u32) {
+        if self.settings.integrator == Integrator::Pt {
+            return;
+        }
+        let pixels = self.pixels();
+        self.stage(enc, "splat", 0, params_offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
+        // Pass layers 0 .. passes of the splat counters, 24 bytes a pixel; strategy counters
+        // interleave images and layers (splat.wgsl `strategy_slot`): all of them, when kept.
+        enc.clear_buffer(&self.splats[0], 0, Some(passes as u64 * pixels as u64 * 24));
+        if self.strategy_images > 0 {
+            enc.clear_buffer(&self.splats[1], 0, None);
+        }
+    }
+
     /// The first-hit buffers of the passes of the batch whose parameters are at `params_offset`.
     fn encode_aov(&mut self, enc: &mut wgpu::CommandEncoder, params_offset: u32) {
         let Some((pipeline, group, _)) = &self.aov else { return };
@@ -703,9 +720,7 @@ impl Renderer {
             self.cursor += size;
             left = left.saturating_sub(size);
             if self.cursor == pixels {
-                if self.settings.integrator != Integrator::Pt {
-                    self.stage(&mut enc, "splat", 0, offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
-                }
+                self.encode_splat(&mut enc, offset, 1);
                 self.samples += 1;
                 self.cursor = 0;
                 break;
@@ -746,9 +761,7 @@ impl Renderer {
                     next_slot = 0;
                 }
             }
-            if self.settings.integrator != Integrator::Pt {
-                self.stage(&mut enc, "splat", 0, offset, Dispatch::Direct(pixels.div_ceil(WORKGROUP)));
-            }
+            self.encode_splat(&mut enc, offset, passes);
             self.encode_aov(&mut enc, offset);
             if next_slot == PARAM_SLOTS {
                 let done = std::mem::replace(&mut enc, self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("samples") }));
