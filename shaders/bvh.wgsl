@@ -211,6 +211,82 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
     return HitPair(best, false);
 }
 
+// What `trace_triple` finds: ray 0's closest hit, whether rays 1 and 2 are occluded.
+struct HitTriple {
+    hit: Hit,
+    occluded1: bool,
+    occluded2: bool,
+}
+
+// `trace_pair` with two shadow rays: ray 0 for its closest hit in (0, t0), then rays 1 and 2 for
+// any hit in (0, t1) and (0, t2), one after the other in one loop; a ray with t ≤ 0 is not traced.
+fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2: vec3f, d2: vec3f, t2: f32, lane: u32) -> HitTriple {
+    var closest = Hit(t0, MISS, 0.0, 0.0);
+    if globals.tri_count == 0u {
+        return HitTriple(closest, false, false);
+    }
+    // The shadow rays present, in order, in (ra, ta) then (rb, tb): ray 2 moves up when ray 1 is absent.
+    let swap = !(t1 > 0.0);
+    var ra = ray_pre(select(o1, o2, swap), select(d1, d2, swap));
+    var inv_da = safe_inverse(ra.d);
+    var ta = select(t1, t2, swap);
+    let rb = ray_pre(o2, d2);
+    let inv_db = safe_inverse(d2);
+    var tb = select(t2, 0.0, swap);
+    var r = ray_pre(o0, d0);
+    var inv_d = safe_inverse(d0);
+    var best = closest;
+    var any_hit = false;
+    var first_occluded = false;
+    var top0 = vec4u(0u);
+    var top1 = vec4u(0u);
+    let spill = lane * (STACK_SIZE - STACK_REGS);
+    var sp = select(0u, 1u, t0 > 0.0);
+    var rays = sp;
+    var shadows = 0u;
+    var visits = 0u;
+    var tests = 0u;
+    loop {
+        if sp == 0u {
+            if !(ta > 0.0) {
+                break;
+            }
+            // The ray just done keeps its result; the next shadow ray starts at the root.
+            if any_hit {
+                first_occluded = best.tri != MISS;
+            } else {
+                closest = best;
+            }
+            best = Hit(ta, MISS, 0.0, 0.0);
+            r = ra;
+            inv_d = inv_da;
+            any_hit = true;
+            ra = rb;
+            inv_da = inv_db;
+            ta = tb;
+            tb = 0.0;
+            top0 = vec4u(0u);
+            top1 = vec4u(0u);
+            sp = 1u;
+            rays += 1u;
+            shadows += 1u;
+        }
+        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &visits, &tests) {
+            sp = 0u;
+        }
+    }
+    count_traversal(rays, visits, tests);
+    if shadows == 0u {
+        return HitTriple(best, false, false);
+    }
+    let last_occluded = best.tri != MISS;
+    if shadows == 1u {
+        // One shadow ray: ray 1, or ray 2 moved up.
+        return HitTriple(closest, last_occluded && !swap, last_occluded && swap);
+    }
+    return HitTriple(closest, first_occluded, last_occluded);
+}
+
 // One step of a traversal: pops the top node, tests the triangles of its leaf children against
 // *best (the closest so far, or the first found when any_hit) and pushes its interior children
 // still in reach, counting the visit and the tests (COUNT_TRAVERSAL). True when an any-hit ray

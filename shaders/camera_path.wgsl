@@ -103,7 +103,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
                 if !ls.is_delta {
                     target_p = offset_ray_origin(ls.p, ls.p_err, ls.n, o - ls.p);
                 }
-                push_connection(ConnectionRay(o, target_p - o, (*path).pixel, c, 1u | (t << 16u), w));
+                push_connection(ConnectionRay(o, target_p - o, (*path).pixel, c, 1u | (t << 16u), w), CONNECT_NOW);
             }
         }
     }
@@ -186,7 +186,7 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
     let w = mis_weight(w_light, w_camera);
     let c = path.beta * lv.beta * f_c * f_l * (w / (r2 * connection_density()));
     let seg = connection_between(si.p, si.p_err, si.ng, lv.p, vec3f(lv.p_err), lv.ng);
-    push_connection(ConnectionRay(seg[0], seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w));
+    push_connection(ConnectionRay(seg[0], seg[1], path.pixel, c, (lv.length + 1u) | (t << 16u), w), CONNECT_NOW);
 }
 
 // The light vertex cache group of linear slot l (passes.wgsl), as batch slots [x, y): the block

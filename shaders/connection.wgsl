@@ -1,25 +1,45 @@
-// Light tracing's megakernel traces each connection where it is made and splats it at once;
-// the wavefront queues it for `connect`, which does the same.
+// The megakernels trace each connection themselves and splat it (at once, or with the next
+// extension ray: `wait` below); the wavefront queues it for `connect`, which does the same.
 override INLINE_CONNECTIONS: bool = false;
 // The megakernel's local_invocation_index (the traversal stack's lane) and the connection rays
 // it has traced.
 var<private> inline_lane: u32;
 var<private> inline_connections: u32;
 
+// Where a megakernel's connection is traced (push_connection's `wait`): at once, or, in a light
+// megakernel, with the next extension ray in one traversal loop (subpaths.wgsl): a light vertex's
+// camera connection (t = 1), and light tracing's light point (s = 1, t = 1) of a subpath just
+// started. Each waits in its own slot, for one pass of the loop at most; t = 0 when empty.
+const CONNECT_NOW: u32 = 0u;
+const CONNECT_WITH_VERTEX: u32 = 1u;
+const CONNECT_WITH_LIGHT_POINT: u32 = 2u;
+var<private> vertex_connection: ConnectionRay;
+var<private> vertex_connection_t: f32;
+var<private> light_point_connection: ConnectionRay;
+var<private> light_point_connection_t: f32;
+
 // Connection rays of light tracing and BDPT: queued by the shade stages, traced by `connect`.
 // A non-finite contribution and a full queue (sized on the host so that it never fills) are
 // counted at one atomic site: a CPU adapter runs each site as a loop over its lanes, taken or not.
-fn push_connection(r: ConnectionRay) {
+fn push_connection(r: ConnectionRay, wait: u32) {
     var counter = S_NONFINITE;
     if is_finite3(r.contrib) {
         if !(max3(r.contrib) > 0.0) {
             return;
         }
+        if INLINE_CONNECTIONS && wait == CONNECT_WITH_VERTEX {
+            vertex_connection = r;
+            vertex_connection_t = CONNECTION_T_MAX;
+            return;
+        }
+        if INLINE_CONNECTIONS && wait == CONNECT_WITH_LIGHT_POINT {
+            light_point_connection = r;
+            light_point_connection_t = CONNECTION_T_MAX;
+            return;
+        }
         if INLINE_CONNECTIONS {
             inline_connections += 1u;
-            if trace(r.origin, r.dir, CONNECTION_T_MAX, true, inline_lane).tri == MISS {
-                splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
-            }
+            splat_connection(r, trace(r.origin, r.dir, CONNECTION_T_MAX, true, inline_lane).tri != MISS);
             return;
         }
         let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);
@@ -39,6 +59,13 @@ fn push_connection(r: ConnectionRay) {
         counter = S_OVERFLOW;
     }
     atomicAdd(&stats[counter], 1u);
+}
+
+// A traced connection ray's contribution, splatted where it was not occluded.
+fn splat_connection(r: ConnectionRay, occluded: bool) {
+    if !occluded {
+        splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
+    }
 }
 
 // Unnormalised direction from p (offset off its surface) to q (offset off its own): t in (0, 1).

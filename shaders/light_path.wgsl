@@ -61,7 +61,7 @@ fn connect_light_point(e: EmissionSample, slot: u32, u_lens: vec2f) {
     let cos_l = abs(dot(e.n, w_cam));
     let origin = offset_ray_origin(e.p, e.p_err, e.n, w_cam);
     let c = e.le * cos_l / (e.pdf_pos * globals.pixel_area * ch.cos_theta * ch.cos_theta * ch.cos_theta * r2 * globals.light_paths);
-    push_connection(ConnectionRay(origin, ch.lens - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0));
+    push_connection(ConnectionRay(origin, ch.lens - origin, splat_slot(slot, raster_to_pixel(ch.raster)), c, 1u | (1u << 16u), 1.0), CONNECT_WITH_LIGHT_POINT);
 }
 
 // Whether the emitter sampled by `e` sends light along w (front face only unless double-sided).
@@ -177,5 +177,5 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     let c3 = ch.cos_theta * ch.cos_theta * ch.cos_theta;
     let c = path.beta * f * (w / (globals.pixel_area * c3 * r2 * globals.light_paths));
     let o = offset_ray_origin(si.p, si.p_err, si.ng, w_cam);
-    push_connection(ConnectionRay(o, ch.lens - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w));
+    push_connection(ConnectionRay(o, ch.lens - o, splat_slot(path.pixel, raster_to_pixel(ch.raster)), c, (path.length + 1u) | (1u << 16u), w), CONNECT_WITH_VERTEX);
 }

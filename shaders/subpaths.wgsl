@@ -7,8 +7,19 @@ fn trace_subpaths(camera: bool, lane: u32) {
     var rays = 0u;
     if p < run.y {
         var path = start_subpath(camera, p);
+        // Once the run's last subpath has ended, one more pass traces the connections still
+        // waiting (no extension ray then).
+        var live = true;
         loop {
-            let hit = trace(path.origin, path.dir, F32_MAX, false, lane);
+            var hit: Hit;
+            if camera {
+                hit = trace(path.origin, path.dir, F32_MAX, false, lane);
+            } else {
+                hit = trace_light_extension(path.origin, path.dir, select(0.0, F32_MAX, live), lane);
+            }
+            if !live {
+                break;
+            }
             rays += 1u;
             var alive = false;
             if camera {
@@ -17,14 +28,44 @@ fn trace_subpaths(camera: bool, lane: u32) {
                 alive = light_vertex(&path, p, hit);
             }
             if !alive {
-                if !next_slot(&p, run.y) {
+                if next_slot(&p, run.y) {
+                    path = start_subpath(camera, p);
+                } else if camera {
                     break;
+                } else {
+                    live = false;
                 }
-                path = start_subpath(camera, p);
             }
         }
     }
     count_rays(rays, inline_connections);
+}
+
+// A light subpath's extension ray (t_max 0: none) and the connections waiting for it
+// (connection.wgsl), traced in one loop: a SIMD group runs a loop until its last lane is done,
+// so one loop over each lane's rays costs less than a loop per ray (`trace_pair`). Only light
+// tracing's subpaths start with a light point connection, so BDPT's need one shadow ray.
+fn trace_light_extension(o: vec3f, d: vec3f, t_max: f32, lane: u32) -> Hit {
+    let tv = vertex_connection_t;
+    let tl = light_point_connection_t;
+    vertex_connection_t = 0.0;
+    light_point_connection_t = 0.0;
+    var h: HitTriple;
+    if BDPT {
+        let pair = trace_pair(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv, lane);
+        h = HitTriple(pair.hit, pair.occluded, false);
+    } else {
+        h = trace_triple(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv, light_point_connection.origin, light_point_connection.dir, tl, lane);
+    }
+    if tv > 0.0 {
+        inline_connections += 1u;
+        splat_connection(vertex_connection, h.occluded1);
+    }
+    if tl > 0.0 {
+        inline_connections += 1u;
+        splat_connection(light_point_connection, h.occluded2);
+    }
+    return h.hit;
 }
 
 fn start_subpath(camera: bool, p: u32) -> SubpathState {

@@ -6,7 +6,5 @@ fn connect(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_
         return;
     }
     let r = shadow_rays[i];
-    if trace(r.origin, r.dir, CONNECTION_T_MAX, true, lane).tri == MISS {
-        splat_contribution(r.pixel, r.contrib, r.strategy & 0xffffu, r.strategy >> 16u, r.mis_weight);
-    }
+    splat_connection(r, trace(r.origin, r.dir, CONNECTION_T_MAX, true, lane).tri != MISS);
 }
