@@ -30,8 +30,8 @@ fn first_hit_buffers_hold_albedo_normal_and_depth() {
     let cam = scene.camera(None).unwrap();
     let tris: Vec<_> = scene.triangles.iter().map(|t| t.p).collect();
     let bvh = duality::bvh::build(&tris);
-    let hit = bvh.closest_hit(&Ray { o: cam.position, d: cam.forward, t_max: f32::MAX }).unwrap();
-    let [p0, p1, p2] = bvh.triangles[hit.tri as usize];
+    let hit = bvh.closest_hit(&tris, &Ray { o: cam.position, d: cam.forward, t_max: f32::MAX }).unwrap();
+    let [p0, p1, p2] = tris[bvh.order[hit.tri as usize] as usize];
     let mut ng = (p1 - p0).cross(p2 - p0).normalize();
     if ng.dot(cam.forward) > 0.0 {
         ng = -ng;

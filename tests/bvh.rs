@@ -53,7 +53,7 @@ fn cpu_bvh_matches_brute_force() {
         let rays = random_rays(&mut rng, 4000);
         let mut hits = 0;
         for r in &rays {
-            let a = bvh.closest_hit(r);
+            let a = bvh.closest_hit(&tris, r);
             let b = brute_force_closest(&tris, r);
             match (a, b) {
                 (None, None) => {}
@@ -85,7 +85,7 @@ fn gpu_traversal_matches_cpu_reference() {
     let rays = random_rays(&mut rng, 20000);
     // Closest hits, then any-hit queries with t_max around the closest hit.
     let mut queries: Vec<TestRay> = rays.iter().map(|r| TestRay { o: r.o.into(), t_max: r.t_max, d: r.d.into(), any_hit: 0 }).collect();
-    let cpu: Vec<_> = rays.iter().map(|r| sg.bvh.closest_hit(r)).collect();
+    let cpu: Vec<_> = rays.iter().map(|r| sg.bvh.closest_hit(&tris, r)).collect();
     for (r, c) in rays.iter().zip(&cpu) {
         let t_max = c.map(|h| h.t * if rng.random_bool(0.5) { 0.999 } else { 1.001 }).unwrap_or(30.0);
         queries.push(TestRay { o: r.o.into(), t_max, d: r.d.into(), any_hit: 1 });
@@ -104,7 +104,7 @@ fn gpu_traversal_matches_cpu_reference() {
                 assert!((g.t - c.t).abs() < tol, "ray {i}: GPU t {} vs CPU t {}", g.t, c.t);
                 if g.tri != c.tri {
                     // A tie: the GPU's triangle must be hit at (nearly) the same t on the CPU too.
-                    let [p0, p1, p2] = sg.bvh.triangles[g.tri as usize];
+                    let [p0, p1, p2] = tris[sg.bvh.order[g.tri as usize] as usize];
                     let t = duality::bvh::triangle::intersect(rays[i].o, rays[i].d, f32::MAX, p0, p1, p2).map(|h| h.0);
                     assert!(t.is_some_and(|t| (t - c.t).abs() < 1e-5 * (c.t + rays[i].o.abs().max_element())), "ray {i}: GPU tri {} vs CPU tri {}", g.tri, c.tri);
                 }
@@ -154,7 +154,7 @@ fn wide_bvh_is_a_faithful_collapse() {
                     leaves += 1;
                     for t in node.child[k]..node.child[k] + node.count[k] {
                         seen[t as usize] += 1;
-                        assert!(bvh.triangles[t as usize].iter().all(|&p| inside(p)), "triangle {t} outside its leaf box");
+                        assert!(tris[bvh.order[t as usize] as usize].iter().all(|&p| inside(p)), "triangle {t} outside its leaf box");
                     }
                 } else {
                     let c = &wide.nodes[node.child[k] as usize];
@@ -205,7 +205,7 @@ fn gpu_traversal_with_deep_stacks_matches_cpu() {
     let hits = trace_rays(&gpu, &sg, &queries).unwrap();
     let mut mismatches = 0;
     for (i, (g, r)) in hits.iter().zip(&rays).enumerate() {
-        let c = sg.bvh.closest_hit(r);
+        let c = sg.bvh.closest_hit(&tris, r);
         let tol = |t: f32| 1e-5 * (t + r.o.abs().max_element());
         match c {
             Some(c) if g.tri != MISS && (g.t - c.t).abs() < tol(c.t) => {}
@@ -244,7 +244,7 @@ fn bvh_build_does_not_depend_on_threads() {
     }
     let mut hits = 0;
     for r in &random_rays(&mut rng, 200) {
-        let a = one.closest_hit(r).map(|h| h.t);
+        let a = one.closest_hit(&tris, r).map(|h| h.t);
         let b = brute_force_closest(&tris, r).map(|h| h.t);
         assert_eq!(a, b, "closest t differs for {r:?}");
         hits += a.is_some() as usize;

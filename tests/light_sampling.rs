@@ -55,7 +55,7 @@ fn area_and_point_light_sampling_matches_pdf() {
         let d = Vec3::from(w);
         let mut pdf = 0.0;
         for l in sg.lights.iter().filter(|l| l.kind == LIGHT_AREA) {
-            let [a, b, c] = sg.bvh.triangles[l.tri as usize];
+            let [a, b, c] = scene.triangles[sg.bvh.order[l.tri as usize] as usize].p;
             if let Some((t, _, _)) = triangle::intersect(p, d, f32::INFINITY, a, b, c) {
                 let n = (b - a).cross(c - a).normalize();
                 pdf += l.pmf as f64 * (t * t) as f64 / (n.dot(d).abs() as f64 * l.area as f64);

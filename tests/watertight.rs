@@ -42,7 +42,8 @@ fn check(name: &str, tris: Vec<Triangle>, inside: &[Vec3], outside_scale: f32) {
     }
     let scene = mesh::scene(name, tris, vec![Material::lambertian("grey", Vec3::splat(0.5))], vec![], None);
     let sg = SceneGpu::new(&gpu, &scene).unwrap();
-    let cpu_miss = rays.iter().filter(|r| sg.bvh.closest_hit(r).is_none()).count();
+    let positions: Vec<_> = scene.triangles.iter().map(|t| t.p).collect();
+    let cpu_miss = rays.iter().filter(|r| sg.bvh.closest_hit(&positions, r).is_none()).count();
     assert_eq!(cpu_miss, 0, "{name}: {cpu_miss} of {} CPU rays slipped through", rays.len());
     let q: Vec<TestRay> = rays.iter().map(|r| TestRay { o: r.o.into(), t_max: r.t_max, d: r.d.into(), any_hit: 0 }).collect();
     let hits = trace_rays(&gpu, &sg, &q).unwrap();

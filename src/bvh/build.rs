@@ -8,9 +8,11 @@
 //! centroid bounds), splits of nodes of ≥ 1024 chosen from a sample, bins filled in two
 //! interleaved sets (no chain of stores through one bin), pairs split without bins,
 //! small subtrees split into a per-thread scratch of compact nodes and collapsed from there
-//! while in cache, the large buffers on huge pages (`memory`), and the references' and the
-//! arena's pages reused for the wide tree and the reordered triangles: fresh memory costs as
-//! much as arithmetic.
+//! while in cache, the large buffers on huge pages (`memory`), and the references' pages reused
+//! for the wide tree: fresh memory costs as much as arithmetic. The triangles are not copied into
+//! BVH order (pbrt's `orderedPrims` are handles too): `Bvh::order` says where each comes from, and
+//! the GPU's vertex table, which reads each triangle's material there anyway, reads its
+//! vertices there too.
 
 use super::memory::{recycle, vec_huge};
 use super::wide;
@@ -209,22 +211,19 @@ pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
         })
         .collect_into_vec(&mut prims);
     let mut order = vec_huge(prims.len());
-    let (wide, stats, root_area, mut tris) = if prims.is_empty() {
-        (wide::WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 }, wide::Stats::default(), 0.0, Vec::new())
+    let (wide, stats, root_area) = if prims.is_empty() {
+        (wide::WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 }, wide::Stats::default(), 0.0)
     } else {
         let (bounds, cbounds) = extent(&prims);
         let arena = wide::Arena::new(prims.len());
         let (root, stats) = wide::assemble(Node::new(&mut prims, 0, 0, bounds, cbounds), &arena);
         prims.par_iter().map(|p| p.index()).collect_into_vec(&mut order);
-        // The references' pages, already faulted in, hold the wide tree, and the arena's the
-        // triangles.
+        // The references' pages, already faulted in, hold the wide tree.
         let wide = wide::flatten(root, &stats, recycle(prims));
-        (wide, stats, bounds.area(), arena.into_triangles())
+        (wide, stats, bounds.area())
     };
-    order.par_iter().map(|&i| triangles[i as usize]).collect_into_vec(&mut tris);
     Bvh {
         wide,
-        triangles: tris,
         order,
         binary_nodes: stats.binary_nodes,
         binary_depth: stats.binary_depth,

@@ -10,7 +10,6 @@ pub mod wide;
 pub use build::build;
 pub use traverse::{brute_force_closest, Hit, Ray};
 
-use glam::Vec3;
 
 /// SAH costs: one node visit against one triangle test (pbrt uses 1/8 … 1 for the ratio).
 pub const TRAVERSAL_COST: f32 = 1.0;
@@ -19,9 +18,7 @@ pub const INTERSECTION_COST: f32 = 1.0;
 pub struct Bvh {
     /// The GPU's tree, assembled in the build (the binary tree it is made of is not kept).
     wide: wide::WideBvh,
-    /// Triangles in BVH order, as three vertices each.
-    pub triangles: Vec<[Vec3; 3]>,
-    /// `order[i]` is the scene index of BVH triangle `i`.
+    /// `order[i]` is the scene index of BVH triangle `i` (the triangles are not copied).
     pub order: Vec<u32>,
     /// Nodes of the binary SAH tree.
     pub binary_nodes: usize,

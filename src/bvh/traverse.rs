@@ -39,7 +39,9 @@ pub fn intersect_box(lo: Vec3, hi: Vec3, o: Vec3, inv_d: Vec3, t_max: f32) -> Op
 impl Bvh {
     /// The closest hit through the 4-wide tree the GPU traverses (shaders/bvh.wgsl `trace`): a
     /// node's leaf children first, then its interior children in reach, nearest first.
-    pub fn closest_hit(&self, ray: &Ray) -> Option<Hit> {
+    /// `triangles` are the ones the tree was built over, in their order (BVH triangle i is
+    /// `triangles[order[i]]`).
+    pub fn closest_hit(&self, triangles: &[[Vec3; 3]], ray: &Ray) -> Option<Hit> {
         let nodes = &self.wide().nodes;
         if nodes.is_empty() {
             return None;
@@ -63,7 +65,7 @@ impl Bvh {
                     continue;
                 }
                 for t in n.child[k]..n.child[k] + n.count[k] {
-                    let [p0, p1, p2] = self.triangles[t as usize];
+                    let [p0, p1, p2] = triangles[self.order[t as usize] as usize];
                     if let Some((t_hit, b1, b2)) = triangle::intersect(ray.o, ray.d, t_max, p0, p1, p2) {
                         t_max = t_hit;
                         best = Some(Hit { t: t_hit, tri: t, b1, b2 });

@@ -18,7 +18,6 @@ use super::build::{FlatNode, Info, Node, PARALLEL_THRESHOLD};
 use super::memory::vec_huge;
 use super::{INTERSECTION_COST, TRAVERSAL_COST};
 use bytemuck::{Pod, Zeroable};
-use glam::Vec3;
 use rayon::prelude::*;
 use std::cell::RefCell;
 use std::mem::MaybeUninit;
@@ -290,54 +289,39 @@ impl Part<'_> {
 /// Where the subtrees below the top keep their nodes until `flatten`. Each is assembled in a
 /// per-thread scratch vector (warm in cache, reused) and then claims an exact run of one buffer,
 /// in completion order (`flatten` restores depth-first order, so the tree does not depend on
-/// it). The buffer then holds the triangles in BVH order (`into_triangles`), on pages the runs
-/// already faulted in: on this project's virtual machines the kernel's zeroing of fresh pages
-/// took a fifth of a first build's time (docs/performance.md, sessions 7, 8 and 12).
+/// it).
 pub(super) struct Arena {
-    /// Allocated as the triangles' vector (their alignment), the nodes at a 16-byte boundary.
-    buf: Vec<[Vec3; 3]>,
+    /// Only its capacity is used: the runs are written through `base`.
+    _buf: Vec<Bvh4Node>,
     base: *mut Bvh4Node,
     capacity: usize,
     used: AtomicUsize,
 }
 
-// SAFETY: threads write only the disjoint runs that `claim` hands out, through `base`; `buf` is
-// not touched until `into_triangles` consumes the arena.
+// SAFETY: threads write only the disjoint runs that `claim` hands out, through `base`; the vector
+// itself is never touched while the arena lives.
 unsafe impl Sync for Arena {}
 
 impl Arena {
     /// Room for every wide node of a tree over `n` primitives (each is headed by an interior
-    /// binary node, at most n − 1, or is a one-leaf tree's only node), and so for its n
-    /// triangles.
+    /// binary node, at most n − 1, or is a one-leaf tree's only node).
     pub fn new(n: usize) -> Arena {
-        let align = std::mem::align_of::<Bvh4Node>();
-        let bytes = n.max(1) * std::mem::size_of::<Bvh4Node>() + align;
-        let mut buf: Vec<[Vec3; 3]> = vec_huge(bytes.div_ceil(std::mem::size_of::<[Vec3; 3]>()));
-        let start = buf.as_mut_ptr() as usize;
-        let skip = start.next_multiple_of(align) - start;
-        let capacity = (buf.capacity() * std::mem::size_of::<[Vec3; 3]>() - skip) / std::mem::size_of::<Bvh4Node>();
-        // SAFETY: `skip` < `align` bytes lies inside the allocation (it holds `align` spare bytes).
-        let base = unsafe { buf.as_mut_ptr().cast::<u8>().add(skip).cast::<Bvh4Node>() };
-        Arena { buf, base, capacity, used: AtomicUsize::new(0) }
+        let mut buf: Vec<Bvh4Node> = vec_huge(n.max(1));
+        let base = buf.as_mut_ptr();
+        let capacity = buf.capacity();
+        Arena { _buf: buf, base, capacity, used: AtomicUsize::new(0) }
     }
 
     fn claim(&self, nodes: &[Bvh4Node]) -> &[Bvh4Node] {
         let start = self.used.fetch_add(nodes.len(), Ordering::Relaxed);
         assert!(start + nodes.len() <= self.capacity, "BVH arena overflow");
-        // SAFETY: [start, start + len) lies in the buffer's capacity (past the aligned `base`)
-        // and no other claim overlaps it; the run is fully written before the shared slice is
-        // made.
+        // SAFETY: [start, start + len) lies in the buffer's capacity and no other claim overlaps
+        // it; the run is fully written before the shared slice is made.
         unsafe {
             let run = self.base.add(start);
             std::ptr::copy_nonoverlapping(nodes.as_ptr(), run, nodes.len());
             std::slice::from_raw_parts(run, nodes.len())
         }
-    }
-
-    /// The buffer as an empty vector with room for the n triangles, once the tree is flattened
-    /// (taking the arena ends every borrow of its runs).
-    pub fn into_triangles(self) -> Vec<[Vec3; 3]> {
-        self.buf
     }
 }
 

@@ -270,12 +270,12 @@ impl SceneGpu {
         }
         // Per-triangle tables (vertices, normals, tangents: 48 bytes a triangle) are data textures.
         let capacity = data_layout.capacity();
-        let need = (bvh.triangles.len() * 48) as u64;
+        let need = (bvh.order.len() * 48) as u64;
         if need > capacity {
             bail!(
                 "{}: {} triangles need {} MiB of vertex data, over this device's data texture capacity of {} MiB",
                 scene.path.display(),
-                bvh.triangles.len(),
+                bvh.order.len(),
                 need >> 20,
                 capacity >> 20
             );
@@ -284,7 +284,7 @@ impl SceneGpu {
         // Lights in BVH order, chosen ∝ power Φ: area Φ = π·A·avg(Le) per emitting face; point Φ = 4π·avg(I).
         let mut lights = Vec::new();
         let mut power = Vec::new();
-        let mut light_of_tri = vec![NO_LIGHT; bvh.triangles.len()];
+        let mut light_of_tri = vec![NO_LIGHT; bvh.order.len()];
         for (i, &src) in bvh.order.iter().enumerate() {
             let t = &scene.triangles[src as usize];
             let m = &scene.materials[t.material as usize];
@@ -376,12 +376,13 @@ impl SceneGpu {
             l.pmf = *p;
         }
 
-        let mut verts: Vec<[f32; 4]> = Vec::with_capacity(bvh.triangles.len() * 3);
-        for (i, (tri, &src)) in bvh.triangles.iter().zip(&bvh.order).enumerate() {
-            let mat = scene.triangles[src as usize].material;
-            let w = [f32::from_bits(mat), f32::from_bits(light_of_tri[i]), 0.0];
+        // In BVH order, gathered from the scene's triangles here (the build keeps only `order`).
+        let mut verts: Vec<[f32; 4]> = Vec::with_capacity(bvh.order.len() * 3);
+        for (i, &src) in bvh.order.iter().enumerate() {
+            let t = &scene.triangles[src as usize];
+            let w = [f32::from_bits(t.material), f32::from_bits(light_of_tri[i]), 0.0];
             for k in 0..3 {
-                verts.push([tri[k].x, tri[k].y, tri[k].z, w[k]]);
+                verts.push([t.p[k].x, t.p[k].y, t.p[k].z, w[k]]);
             }
         }
         let (materials, tex_refs) = gpu_materials(scene, features.textures);
@@ -484,7 +485,7 @@ impl SceneGpu {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("scene"), layout: &layout, entries: &group_entries });
         drop(group_entries);
         Ok(SceneGpu {
-            tri_count: bvh.triangles.len() as u32,
+            tri_count: bvh.order.len() as u32,
             wide_nodes: wide.nodes.len() as u32,
             wide_depth: wide.depth,
             wide_stack: wide.stack_need,
