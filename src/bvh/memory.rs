@@ -1,5 +1,5 @@
 //! Large build buffers on transparent huge pages. A 2 M-triangle build writes a few hundred MB
-//! of fresh memory once (references, nodes, reordered triangles, the wide tree); with 4 KiB pages
+//! of fresh memory once (references, nodes, the wide tree); with 4 KiB pages
 //! each first write is a page fault. On this project's virtual machines touching 256 MB took
 //! about 200 ms with 4 KiB pages and 35 ms with 2 MiB ones. Embree's allocator does the same
 //! (`hugepages=1`).
