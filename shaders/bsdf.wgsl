@@ -20,6 +20,12 @@ const DELTA_ALPHA: f32 = 1e-4;
 override HAS_PBR: bool = true;
 override HAS_DIELECTRIC: bool = true;
 override HAS_THIN: bool = true;
+// Whether any metal/dielectric lobe can be rough, any has a diffuse base (metallic < 1), any glass
+// can be rough (features.rs): without them the lobes are deltas and their code is left out, which
+// counts on a CPU adapter, where every branch runs under a lane mask, taken or not.
+override HAS_ROUGH_PBR: bool = true;
+override HAS_PBR_DIFFUSE: bool = true;
+override HAS_ROUGH_GLASS: bool = true;
 // Beer–Lambert inside solid dielectrics (applied by the shade stages to the segment just travelled).
 override HAS_ABSORPTION: bool = true;
 
@@ -51,9 +57,18 @@ fn shading_correction(wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
 fn is_delta_bsdf(m: Material) -> bool {
     if m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN {
         // A transmission mix has the metal/dielectric part's diffuse base: never all delta.
-        return m.alpha < DELTA_ALPHA && !is_transmission_mix(m);
+        return !is_rough_glass(m) && !is_transmission_mix(m);
     }
-    return m.kind == MAT_PBR && m.alpha < DELTA_ALPHA && m.metallic >= 1.0;
+    return m.kind == MAT_PBR && !is_rough_pbr(m) && (!HAS_PBR_DIFFUSE || m.metallic >= 1.0);
+}
+
+// A GGX lobe with α at or above DELTA_ALPHA, where the scene has any.
+fn is_rough_pbr(m: Material) -> bool {
+    return HAS_ROUGH_PBR && m.alpha >= DELTA_ALPHA;
+}
+
+fn is_rough_glass(m: Material) -> bool {
+    return HAS_ROUGH_GLASS && m.alpha >= DELTA_ALPHA;
 }
 
 // Relative index across the interface as seen from wo: entering a solid through its front face
@@ -74,6 +89,9 @@ fn pbr_spec_color(m: Material, voh: f32) -> vec3f {
 }
 
 fn pbr_spec_probability(m: Material, cos_o: f32) -> f32 {
+    if !HAS_PBR_DIFFUSE {
+        return 1.0; // metallic 1 everywhere: wd = 0 below
+    }
     let ws = average(pbr_spec_color(m, cos_o));
     let wd = average((1.0 - m.metallic) * (vec3f(1.0) - schlick(m.spec_f0, vec3f(m.spec_f90), cos_o)) * m.base_color);
     if !(wd > 0.0) {
@@ -88,9 +106,12 @@ fn pbr_spec_probability(m: Material, cos_o: f32) -> f32 {
 fn pbr_eval(m: Material, wo: vec3f, wi: vec3f) -> vec3f {
     let h = normalize(wo + wi);
     let voh = max(dot(wo, h), 0.0);
-    let f_d = schlick(m.spec_f0, vec3f(m.spec_f90), voh);
-    var f = (1.0 - m.metallic) * (vec3f(1.0) - f_d) * m.base_color * INV_PI;
-    if m.alpha >= DELTA_ALPHA {
+    var f = vec3f(0.0);
+    if HAS_PBR_DIFFUSE {
+        let f_d = schlick(m.spec_f0, vec3f(m.spec_f90), voh);
+        f = (1.0 - m.metallic) * (vec3f(1.0) - f_d) * m.base_color * INV_PI;
+    }
+    if is_rough_pbr(m) {
         let spec = ggx_d(h, m.alpha) * ggx_g(wo, wi, m.alpha) / (4.0 * wo.z * wi.z);
         f += pbr_spec_color(m, voh) * spec;
     }
@@ -99,8 +120,11 @@ fn pbr_eval(m: Material, wo: vec3f, wi: vec3f) -> vec3f {
 
 fn pbr_pdf(m: Material, wo: vec3f, wi: vec3f) -> f32 {
     let ps = pbr_spec_probability(m, wo.z);
-    var pdf = (1.0 - ps) * wi.z * INV_PI;
-    if m.alpha >= DELTA_ALPHA {
+    var pdf = 0.0;
+    if HAS_PBR_DIFFUSE {
+        pdf = (1.0 - ps) * wi.z * INV_PI;
+    }
+    if is_rough_pbr(m) {
         let h = normalize(wo + wi);
         pdf += ps * ggx_pdf_visible(wo, h, m.alpha) / (4.0 * max(dot(wo, h), 1e-8));
     }
@@ -111,8 +135,8 @@ fn pbr_sample(m: Material, wo: vec3f, u: vec3f) -> BsdfSample {
     var s = no_sample();
     let ps = pbr_spec_probability(m, wo.z);
     var wi: vec3f;
-    if u.x < ps {
-        if m.alpha < DELTA_ALPHA {
+    if !HAS_PBR_DIFFUSE || u.x < ps {
+        if !is_rough_pbr(m) {
             s.wi = vec3f(-wo.x, -wo.y, wo.z);
             s.weight = pbr_spec_color(m, wo.z) / ps;
             s.pdf = ps;
@@ -196,7 +220,7 @@ fn dielectric_pdf(m: Material, wo: vec3f, wi: vec3f, etap_t: f32) -> f32 {
 
 fn dielectric_sample(m: Material, wo: vec3f, u: vec3f, etap_t: f32, importance: bool) -> BsdfSample {
     var s = no_sample();
-    if m.alpha < DELTA_ALPHA {
+    if !is_rough_glass(m) {
         // Smooth: mirror with probability F, refraction with 1 − F (exact Fresnel, TIR included).
         let r = fresnel_dielectric(wo.z, etap_t);
         if u.x < r {
@@ -272,7 +296,7 @@ fn thin_pdf(m: Material, wo: vec3f, wi: vec3f) -> f32 {
 
 fn thin_sample(m: Material, wo: vec3f, u: vec3f) -> BsdfSample {
     var s = no_sample();
-    if m.alpha < DELTA_ALPHA {
+    if !is_rough_glass(m) {
         let r = fresnel_dielectric(wo.z, m.ior);
         if u.x < r {
             s.wi = vec3f(-wo.x, -wo.y, wo.z);
@@ -332,22 +356,39 @@ fn bsdf_pdf_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
         p = li.z * INV_PI;
     } else if HAS_PBR && m.kind == MAT_PBR {
         p = pbr_pdf(m, lo, li);
-    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
-        if m.alpha >= DELTA_ALPHA {
-            p = dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng));
-        }
-    } else if HAS_THIN && m.kind == MAT_THIN {
-        if m.alpha >= DELTA_ALPHA {
-            p = thin_pdf(m, lo, li);
-        }
+    } else {
+        p = glass_pdf_local(m, wo, ng, lo, li);
     }
+    return select(0.0, p, p < F32_MAX);
+}
+
+// A rough glass's density in its local frame (0 for a smooth one, a delta).
+fn glass_pdf_local(m: Material, wo: vec3f, ng: vec3f, lo: vec3f, li: vec3f) -> f32 {
+    if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC && is_rough_glass(m) {
+        return dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng));
+    }
+    if HAS_THIN && m.kind == MAT_THIN && is_rough_glass(m) {
+        return thin_pdf(m, lo, li);
+    }
+    return 0.0;
+}
+
+// bsdf_pdf_1 of a glass: its reverse density in bsdf_evaluate_1, with no other kind's code.
+fn glass_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
+    let frame = shading_frame(wo, ng, ns);
+    let lo = wo * frame;
+    let li = wi * frame;
+    if !sides_ok(m, wo, wi, ng, lo, li) {
+        return 0.0;
+    }
+    let p = glass_pdf_local(m, wo, ng, lo, li);
     return select(0.0, p, p < F32_MAX);
 }
 
 // f·|cos θ_s| of (wo → wi) with the solid-angle densities of sampling wi from wo (pdf_dir) and
 // wo from wi (pdf_rev) in one call, as SmallVCM's BSDF::Evaluate: every connection and light
 // sample needs all three. Reflection-only kinds share one frame and side test; a transmission
-// event sees the surface from the other side, so glass takes its reverse density from bsdf_pdf_1.
+// event sees the surface from the other side, so glass takes its reverse density from glass_pdf.
 struct BsdfEval {
     f: vec3f,
     pdf_dir: f32,
@@ -367,14 +408,17 @@ fn bsdf_evaluate_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, impo
     } else if HAS_PBR && m.kind == MAT_PBR {
         e = BsdfEval(pbr_eval(m, lo, li), pbr_pdf(m, lo, li), pbr_pdf(m, li, lo));
     } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC {
-        if m.alpha >= DELTA_ALPHA {
+        if is_rough_glass(m) {
             let eta = eta_seen_from(m, wo, ng);
-            e = BsdfEval(dielectric_eval(m, lo, li, eta, importance) * abs(li.z), dielectric_pdf(m, lo, li, eta), bsdf_pdf_1(m, wi, wo, ng, ns));
+            e = BsdfEval(dielectric_eval(m, lo, li, eta, importance) * abs(li.z), dielectric_pdf(m, lo, li, eta), 0.0);
         }
     } else if HAS_THIN && m.kind == MAT_THIN {
-        if m.alpha >= DELTA_ALPHA {
-            e = BsdfEval(thin_eval(m, lo, li) * abs(li.z), thin_pdf(m, lo, li), bsdf_pdf_1(m, wi, wo, ng, ns));
+        if is_rough_glass(m) {
+            e = BsdfEval(thin_eval(m, lo, li) * abs(li.z), thin_pdf(m, lo, li), 0.0);
         }
+    }
+    if (HAS_DIELECTRIC || HAS_THIN) && is_rough_glass(m) && (m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN) {
+        e.pdf_rev = glass_pdf(m, wi, wo, ng, ns);
     }
     if importance {
         e.f *= shading_correction(wo, wi, ng, ns);

@@ -230,8 +230,8 @@ impl SceneGpu {
         Self::build(gpu, scene, false, None)
     }
 
-    /// `general`: pipelines built for every feature (all switches on, every module composed in),
-    /// whatever the scene has: the baseline that scene specialisation is measured against.
+    /// `general`: pipelines built for every feature (all switches on but the camera's lens and
+    /// shading normals, every module composed in), whatever the scene has: the baseline that scene specialisation is measured against.
     /// `layer_rows`: rows per layer of the data textures (`DataLayout::new`).
     pub fn build(gpu: &Gpu, scene: &Scene, general: bool, layer_rows: Option<u32>) -> Result<SceneGpu> {
         let device = &gpu.device;
@@ -241,17 +241,25 @@ impl SceneGpu {
             features = Features {
                 lambertian: true,
                 pbr: true,
+                pbr_rough: true,
+                pbr_diffuse: true,
                 dielectric: true,
                 thin_dielectric: true,
+                glass_rough: true,
                 absorption: true,
                 area_lights: true,
                 point_lights: true,
                 spot_lights: true,
                 directional_lights: true,
-                shading_normals: true,
+                // Flat triangles through the normals module would interpolate three copies of
+                // ng, which rounds differently from ng itself: kept the scene's, as the lens.
+                shading_normals: features.shading_normals,
                 environment: true,
                 textures: true,
-                thin_lens: true,
+                // A thin lens draws a lens sample per camera connection, a pinhole none: it is
+                // the camera's, not a code path, and stays the scene's so that both build the same
+                // random streams (tests/specialisation.rs).
+                thin_lens: features.thin_lens,
                 normal_maps: true,
                 alpha: true,
                 uv1: true,
@@ -338,8 +346,12 @@ impl SceneGpu {
                 ..Default::default()
             });
         }
-        // General pipelines compose the environment in: a black one keeps its bindings valid.
-        let environment = scene.environment_map().or_else(|| general.then(|| crate::scene::Environment::constant(Vec3::ZERO)));
+        // General pipelines compose the environment in: a black one keeps its bindings valid. It
+        // is no light (env_light stays NO_LIGHT), so that light selection, and with it every
+        // random stream, is the specialised pipelines' (tests/specialisation.rs).
+        let scene_environment = scene.environment_map();
+        let is_light = scene_environment.is_some();
+        let environment = scene_environment.or_else(|| general.then(|| crate::scene::Environment::constant(Vec3::ZERO)));
         let mut env_light = NO_LIGHT;
         let mut env_data: Option<(Vec<[f32; 4]>, Vec<AliasEntry>, Vec<f32>)> = None;
         if let Some(env) = &environment {
@@ -359,9 +371,11 @@ impl SceneGpu {
             let integral: f64 = weights.iter().sum::<f64>() * 2.0 * std::f64::consts::PI * std::f64::consts::PI / (w * h) as f64;
             let (ea, epmf) = alias_table(&weights);
             env_data = Some((env.texels.iter().map(|t| [t.x, t.y, t.z, 0.0]).collect(), ea, epmf));
-            env_light = lights.len() as u32;
-            power.push(std::f64::consts::PI * (radius as f64).powi(2) * integral);
-            lights.push(Light { kind: LIGHT_ENV, position: centre.into(), radius, ..Default::default() });
+            if is_light {
+                env_light = lights.len() as u32;
+                power.push(std::f64::consts::PI * (radius as f64).powi(2) * integral);
+                lights.push(Light { kind: LIGHT_ENV, position: centre.into(), radius, ..Default::default() });
+            }
         }
         // The radiance scale the image will have (the fixed-point splats' unit): all emitted
         // power spread over the bounding sphere, reflected by a white Lambertian surface,
@@ -516,6 +530,9 @@ impl SceneGpu {
             ("HAS_PBR", b(self.features.pbr)),
             ("HAS_DIELECTRIC", b(self.features.dielectric)),
             ("HAS_THIN", b(self.features.thin_dielectric)),
+            ("HAS_ROUGH_PBR", b(self.features.pbr_rough)),
+            ("HAS_PBR_DIFFUSE", b(self.features.pbr_diffuse)),
+            ("HAS_ROUGH_GLASS", b(self.features.glass_rough)),
             ("HAS_ABSORPTION", b(self.features.absorption)),
             ("DATA_LAYER_SHIFT", self.data_layout.layer_shift as f64),
             ("STACK_SPILL", b(self.wide_stack > crate::bvh::wide::STACK_REGS)),

@@ -7,8 +7,15 @@ use std::fmt;
 pub struct Features {
     pub lambertian: bool,
     pub pbr: bool,
+    /// A metal/dielectric material whose GGX lobe can be rough (α ≥ the shaders' DELTA_ALPHA):
+    /// without one, every specular lobe is a mirror and the microfacet code is left out.
+    pub pbr_rough: bool,
+    /// A metal/dielectric material with a diffuse base (metallic below 1 somewhere).
+    pub pbr_diffuse: bool,
     pub dielectric: bool,
     pub thin_dielectric: bool,
+    /// A solid or thin dielectric that can be rough (else every glass is smooth: delta lobes only).
+    pub glass_rough: bool,
     /// A solid dielectric with Beer–Lambert attenuation.
     pub absorption: bool,
     pub area_lights: bool,
@@ -34,8 +41,12 @@ impl Features {
             lambertian: scene.materials.iter().any(|m| m.kind == MaterialKind::Lambertian),
             // glTF's transmission mix needs the metal/dielectric code too.
             pbr: scene.materials.iter().any(|m| m.kind == MaterialKind::Pbr || m.is_transmission_mix()),
+            // A transmission mix's metal/dielectric part has its roughness and a diffuse base.
+            pbr_rough: scene.materials.iter().any(|m| (m.kind == MaterialKind::Pbr || m.is_transmission_mix()) && m.may_be_rough()),
+            pbr_diffuse: scene.materials.iter().any(|m| (m.kind == MaterialKind::Pbr && m.may_be_nonmetal()) || m.is_transmission_mix()),
             dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric),
             thin_dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::ThinDielectric),
+            glass_rough: scene.materials.iter().any(|m| m.is_dielectric() && m.may_be_rough()),
             absorption: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric && m.sigma.max_element() > 0.0),
             area_lights: scene.emissive_triangle_count() > 0,
             point_lights: !scene.point_lights.is_empty(),
@@ -67,8 +78,11 @@ impl fmt::Display for Features {
         };
         push(self.lambertian, "material:lambertian");
         push(self.pbr, "material:ggx-metal/dielectric");
+        push(self.pbr_rough, "material:rough-ggx");
+        push(self.pbr_diffuse, "material:diffuse-base");
         push(self.dielectric, "material:glass");
         push(self.thin_dielectric, "material:thin-glass");
+        push(self.glass_rough, "material:rough-glass");
         push(self.absorption, "volume:absorption");
         push(self.area_lights, "light:area");
         push(self.point_lights, "light:point");

@@ -126,6 +126,9 @@ impl TexRef {
     }
 }
 
+/// Below this GGX α a lobe is a delta (shaders/bsdf.wgsl `DELTA_ALPHA`).
+pub const DELTA_ALPHA: f32 = 1e-4;
+
 impl Material {
     pub fn lambertian(name: &str, base_color: Vec3) -> Self {
         Material {
@@ -192,6 +195,25 @@ impl Material {
             MaterialKind::Dielectric | MaterialKind::ThinDielectric => (self.transmission * (1.0 - self.metallic)).clamp(0.0, 1.0),
             _ => 1.0,
         }
+    }
+
+    pub fn is_dielectric(&self) -> bool {
+        matches!(self.kind, MaterialKind::Dielectric | MaterialKind::ThinDielectric)
+    }
+
+    /// Whether GGX's α = roughness² can reach the shaders' DELTA_ALPHA (below it a lobe is a
+    /// delta). A metallic-roughness texture only scales the factor down (its G channel in
+    /// [0, 1]); the margin covers the shader's rounding of (√α · g)².
+    pub fn may_be_rough(&self) -> bool {
+        let alpha = self.roughness * self.roughness;
+        let margin = if self.metallic_roughness_texture.is_some() { 0.99 } else { 1.0 };
+        alpha >= DELTA_ALPHA * margin
+    }
+
+    /// Whether metallic can be below 1 (a diffuse base under the specular lobe); the texture's
+    /// B channel only scales the factor down.
+    pub fn may_be_nonmetal(&self) -> bool {
+        self.metallic < 1.0 || self.metallic_roughness_texture.is_some()
     }
 
     /// Whether the BSDF is glTF's mix of glass and the metal/dielectric base.
