@@ -32,21 +32,28 @@ fn srgb_decode(c: vec3f) -> vec3f {
     return select(pow((c + 0.055) / 1.055, vec3f(2.4)), c / 12.92, c <= vec3f(0.04045));
 }
 
-fn wrap_texel(i: i32, n: i32, mode: u32) -> i32 {
-    if mode == 1u {
-        return clamp(i, 0, n - 1);
-    }
-    if mode == 2u {
-        let p = ((i % (2 * n)) + 2 * n) % (2 * n);
-        return select(2 * n - 1 - p, p, p < n);
-    }
-    return ((i % n) + n) % n;
+// i mod n in [0, n) for integer-valued i, n (|i| < 2^24): in floats, since an integer % is a
+// division per lane on a CPU adapter.
+fn float_mod(i: vec2f, n: f32) -> vec2f {
+    var r = i - n * floor(i / n);
+    r = select(r, r - n, r >= vec2f(n)); // i / n rounded up to the next integer
+    return select(r, r + n, r < vec2f(0.0));
 }
 
-fn tex_fetch(t: TexInfo, x: i32, y: i32) -> vec4f {
-    let xi = wrap_texel(x, i32(t.width), t.flags & 3u);
-    let yi = wrap_texel(y, i32(t.height), (t.flags >> 2u) & 3u);
-    var c = unpack4x8unorm(data_word(texels, t.offset + u32(yi) * t.width + u32(xi)));
+// Texel columns (or rows) i and i + 1 wrapped into [0, n) by glTF's mode (0 repeat, 1 clamp,
+// 2 mirrored repeat). Every mode is computed and one selected: a CPU adapter runs each branch
+// under a lane mask, taken or not.
+fn wrap_texels(i: f32, n: u32, mode: u32) -> vec2u {
+    let nf = f32(n);
+    let c = clamp(vec2f(i, i + 1.0), vec2f(-4194304.0), vec2f(4194304.0));
+    let p = float_mod(c, 2.0 * nf);
+    let mirrored = select(2.0 * nf - 1.0 - p, p, p < vec2f(nf));
+    let w = select(select(float_mod(c, nf), clamp(c, vec2f(0.0), vec2f(nf - 1.0)), mode == 1u), mirrored, mode == 2u);
+    return vec2u(w);
+}
+
+fn tex_fetch(t: TexInfo, xi: u32, yi: u32) -> vec4f {
+    var c = unpack4x8unorm(data_word(texels, t.offset + yi * t.width + xi));
     if (t.flags & TEX_SRGB) != 0u {
         c = vec4f(srgb_decode(c.rgb), c.a);
     }
@@ -57,40 +64,48 @@ fn tex_sample(id: u32, uv: vec2f) -> vec4f {
     let v = data_texel(tex_info, id);
     let t = TexInfo(v.x, v.y, v.z, v.w);
     let p = uv * vec2f(f32(t.width), f32(t.height));
-    if (t.flags & TEX_NEAREST) != 0u {
-        return tex_fetch(t, i32(floor(p.x)), i32(floor(p.y)));
-    }
-    let q = p - 0.5;
+    // NEAREST: the texel under p, weight 1 (f = 0); bilinear: the four about p − ½.
+    let nearest = (t.flags & TEX_NEAREST) != 0u;
+    let q = select(p - 0.5, p, nearest);
     let q0 = floor(q);
-    let f = q - q0;
-    let x = i32(q0.x);
-    let y = i32(q0.y);
-    return mix(mix(tex_fetch(t, x, y), tex_fetch(t, x + 1, y), f.x), mix(tex_fetch(t, x, y + 1), tex_fetch(t, x + 1, y + 1), f.x), f.y);
+    let f = select(q - q0, vec2f(0.0), nearest);
+    let x = wrap_texels(q0.x, t.width, t.flags & 3u);
+    let y = wrap_texels(q0.y, t.height, (t.flags >> 2u) & 3u);
+    return mix(mix(tex_fetch(t, x.x, y.x), tex_fetch(t, x.y, y.x), f.x), mix(tex_fetch(t, x.x, y.y), tex_fetch(t, x.y, y.y), f.x), f.y);
 }
 
 // The material at a surface point: factors × textures.
 fn material_at(m_in: Material, tri: u32, b1: f32, b2: f32) -> Material {
     var m = m_in;
-    if m.base_tex == NO_TEXTURE && m.mr_tex == NO_TEXTURE && m.transmission_tex == NO_TEXTURE {
-        return m;
-    }
-    if m.base_tex != NO_TEXTURE {
-        m.base_color *= tex_lookup(m.base_tex, tri, b1, b2).rgb;
-    }
-    if m.mr_tex != NO_TEXTURE {
-        let mr = tex_lookup(m.mr_tex, tri, b1, b2);
-        m.metallic *= mr.b;
-        // α = roughness²: scale roughness (√α) by the G channel.
-        let r = sqrt(m.alpha) * mr.g;
-        m.alpha = r * r;
-    }
-    if m.transmission_tex != NO_TEXTURE {
-        // The glass weight W = t (1 − metallic) scales with R; the base's renormalised
-        // metallic m / (1 − W) follows (the host stored m / (1 − W₀)); bsdf.wgsl's mix.
-        let w0 = m.transmission;
-        let w = w0 * clamp(tex_lookup(m.transmission_tex, tri, b1, b2).r, 0.0, 1.0);
-        m.metallic = select(1.0, min(m.metallic * (1.0 - w0) / (1.0 - w), 1.0), w < 1.0);
-        m.transmission = w;
+    // The textures in turn (base colour, metallic-roughness, transmission), one lookup a pass: a
+    // loop runs as many passes as its busiest lane needs (one at least), where a lookup per
+    // texture would run for every lane on a CPU adapter, textured or not.
+    var todo = vec3u(m.base_tex, m.mr_tex, m.transmission_tex);
+    loop {
+        let k = select(select(2u, 1u, todo.y != NO_TEXTURE), 0u, todo.x != NO_TEXTURE);
+        let r = select(select(todo.z, todo.y, k == 1u), todo.x, k == 0u);
+        if r == NO_TEXTURE {
+            break;
+        }
+        let c = tex_lookup(r, tri, b1, b2);
+        if k == 0u {
+            m.base_color *= c.rgb;
+            todo.x = NO_TEXTURE;
+        } else if k == 1u {
+            m.metallic *= c.b;
+            // α = roughness²: scale roughness (√α) by the G channel.
+            let rough = sqrt(m.alpha) * c.g;
+            m.alpha = rough * rough;
+            todo.y = NO_TEXTURE;
+        } else {
+            // The glass weight W = t (1 − metallic) scales with R; the base's renormalised
+            // metallic m / (1 − W) follows (the host stored m / (1 − W₀)); bsdf.wgsl's mix.
+            let w0 = m.transmission;
+            let w = w0 * clamp(c.r, 0.0, 1.0);
+            m.metallic = select(1.0, min(m.metallic * (1.0 - w0) / (1.0 - w), 1.0), w < 1.0);
+            m.transmission = w;
+            todo.z = NO_TEXTURE;
+        }
     }
     return m;
 }

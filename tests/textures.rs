@@ -85,3 +85,40 @@ fn textures_over_the_binding_limit_are_downsampled() {
     let (same, none) = duality::scene::texture::fit_within(&both, 1 << 20);
     assert!(none.is_empty() && same[1].width == 4);
 }
+
+#[test]
+fn wrap_modes_tile_mirror_and_clamp_outside_the_unit_square() {
+    // Three texels in a row (red, green, blue), NEAREST, uv from u = −1 to 2 across the image:
+    // nine texel columns c = −3 … 5, four pixels each. Repeat shows c mod 3, mirrored repeat the
+    // period 0 1 2 2 1 0, clamp the edge texels beyond [0, 1]. The shader wraps in floats
+    // (shaders/textures.wgsl `wrap_texels`): negative columns and the period's ends are where
+    // that can go wrong.
+    let gpu = common::gpu();
+    let colour = |i: usize| Vec3::from([0, 1, 2].map(|c| if c == i { 1.0 } else { 0.0 }));
+    for (wrap, want) in [
+        (Wrap::Repeat, [0, 1, 2, 0, 1, 2, 0, 1, 2]),
+        (Wrap::Mirror, [2, 1, 0, 0, 1, 2, 2, 1, 0]),
+        (Wrap::Clamp, [0, 0, 0, 0, 1, 2, 2, 2, 2]),
+    ] {
+        let texels = [0xff, 0xff << 8, 0xff << 16].iter().map(|c| c | 255 << 24).collect();
+        let tex = Texture { width: 3, height: 1, texels, wrap_s: wrap, wrap_t: Wrap::Clamp, nearest: true, srgb: true };
+        let mut s = scene(true);
+        s.textures = vec![tex];
+        for t in &mut s.triangles {
+            for uv in t.uv.as_mut().unwrap() {
+                uv.x = 3.0 * uv.x - 1.0;
+            }
+        }
+        let rs = RenderSettings { width: 36, height: 36, max_depth: 1, ..Default::default() };
+        let (film, stats) = common::render(&gpu, &s, rs, 4);
+        common::assert_finite(&film, &stats);
+        let m = film.mean();
+        for (j, &k) in want.iter().enumerate() {
+            // The two pixels inside each column's four (clear of its edges).
+            for x in [4 * j + 1, 4 * j + 2] {
+                let got = m[18 * 36 + x];
+                assert!((got - colour(k)).abs().max_element() < 1e-4, "{wrap:?}: column {} (pixel {x}): {got}, want texel {k}", j as i32 - 3);
+            }
+        }
+    }
+}
