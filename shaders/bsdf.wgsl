@@ -26,6 +26,9 @@ override HAS_THIN: bool = true;
 override HAS_ROUGH_PBR: bool = true;
 override HAS_PBR_DIFFUSE: bool = true;
 override HAS_ROUGH_GLASS: bool = true;
+// Whether any glass is glTF's transmission mix (its bsdf_evaluate runs bsdf_evaluate_1 twice more,
+// its bsdf_sample a second bsdf_sample_1 and a whole bsdf_evaluate).
+override HAS_TRANSMISSION_MIX: bool = true;
 // Beer–Lambert inside solid dielectrics (applied by the shade stages to the segment just travelled).
 override HAS_ABSORPTION: bool = true;
 
@@ -471,7 +474,7 @@ fn bsdf_sample_1(m: Material, wo: vec3f, ng: vec3f, ns: vec3f, u: vec3f, importa
 // (one-sample MIS over the parts), a delta one keeps its weight at W times its probability.
 
 fn is_transmission_mix(m: Material) -> bool {
-    return HAS_PBR && (m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN) && m.transmission < 1.0;
+    return HAS_TRANSMISSION_MIX && HAS_PBR && (m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN) && m.transmission < 1.0;
 }
 
 fn mix_part(m: Material, glass: bool) -> Material {

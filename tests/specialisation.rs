@@ -15,11 +15,11 @@ fn bits(f: &duality::film::Film) -> Vec<u32> {
 #[test]
 fn specialised_pipelines_render_the_general_pipelines_bits() {
     let gpu = common::gpu();
-    // Smooth metal and glass (no rough lobe, no diffuse base under the metal), textures (one
-    // loop over a material's textures), a rough plastic.
+    // Smooth metal and glass (no rough lobe, no diffuse base under the metal, no transmission
+    // mix), textures (one loop over a material's textures), a rough plastic.
     for (path, switched_off) in [
-        ("scenes/mirror-caustic/mirror-caustic.gltf", ["material:rough-ggx", "material:diffuse-base", "material:rough-glass"].as_slice()),
-        ("scenes/cornell-spheres/cornell-spheres.gltf", ["material:rough-ggx", "material:rough-glass"].as_slice()),
+        ("scenes/mirror-caustic/mirror-caustic.gltf", ["material:rough-ggx", "material:diffuse-base", "material:rough-glass", "material:transmission-mix"].as_slice()),
+        ("scenes/cornell-spheres/cornell-spheres.gltf", ["material:rough-ggx", "material:rough-glass", "material:transmission-mix"].as_slice()),
         ("scenes/textured-box/textured-box.gltf", ["material:rough-glass"].as_slice()),
     ] {
         let scene = common::load(path);
@@ -63,5 +63,6 @@ fn features_record_sees_rough_and_diffuse_lobes() {
     // glTF's transmission mix: the metal/dielectric part's diffuse base and roughness.
     let mut mix = Material::glass("x", 1.5, 0.3, false);
     mix.transmission = 0.5;
-    assert!(has(vec![mix.clone()], "material:rough-ggx") && has(vec![mix], "material:diffuse-base"));
+    assert!(has(vec![mix.clone()], "material:rough-ggx") && has(vec![mix.clone()], "material:diffuse-base"));
+    assert!(has(vec![mix], "material:transmission-mix") && !has(vec![Material::glass("g", 1.5, 0.0, false)], "material:transmission-mix"));
 }

@@ -14,6 +14,8 @@ pub struct Features {
     pub pbr_diffuse: bool,
     pub dielectric: bool,
     pub thin_dielectric: bool,
+    /// glTF's transmission mix (factor below 1, or a transmission texture).
+    pub transmission_mix: bool,
     /// A solid or thin dielectric that can be rough (else every glass is smooth: delta lobes only).
     pub glass_rough: bool,
     /// A solid dielectric with Beer–Lambert attenuation.
@@ -46,6 +48,7 @@ impl Features {
             pbr_diffuse: scene.materials.iter().any(|m| (m.kind == MaterialKind::Pbr && m.may_be_nonmetal()) || m.is_transmission_mix()),
             dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric),
             thin_dielectric: scene.materials.iter().any(|m| m.kind == MaterialKind::ThinDielectric),
+            transmission_mix: scene.materials.iter().any(|m| m.is_transmission_mix()),
             glass_rough: scene.materials.iter().any(|m| m.is_dielectric() && m.may_be_rough()),
             absorption: scene.materials.iter().any(|m| m.kind == MaterialKind::Dielectric && m.sigma.max_element() > 0.0),
             area_lights: scene.emissive_triangle_count() > 0,
@@ -83,6 +86,7 @@ impl fmt::Display for Features {
         push(self.dielectric, "material:glass");
         push(self.thin_dielectric, "material:thin-glass");
         push(self.glass_rough, "material:rough-glass");
+        push(self.transmission_mix, "material:transmission-mix");
         push(self.absorption, "volume:absorption");
         push(self.area_lights, "light:area");
         push(self.point_lights, "light:point");
