@@ -348,6 +348,12 @@ fn sides_ok(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, lo: vec3f, li: vec3f) 
 }
 
 fn bsdf_pdf_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
+    return bsdf_pdf_kinds(m, wo, wi, ng, ns, false);
+}
+
+// bsdf_pdf_1, with `glass_only` (a constant at each call) leaving out the other kinds' code:
+// bsdf_evaluate_1 takes a glass's reverse density from it.
+fn bsdf_pdf_kinds(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, glass_only: bool) -> f32 {
     let frame = shading_frame(wo, ng, ns);
     let lo = wo * frame;
     let li = wi * frame;
@@ -355,43 +361,22 @@ fn bsdf_pdf_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
         return 0.0;
     }
     var p = 0.0;
-    if m.kind == MAT_LAMBERTIAN {
+    if !glass_only && m.kind == MAT_LAMBERTIAN {
         p = li.z * INV_PI;
-    } else if HAS_PBR && m.kind == MAT_PBR {
+    } else if !glass_only && HAS_PBR && m.kind == MAT_PBR {
         p = pbr_pdf(m, lo, li);
-    } else {
-        p = glass_pdf_local(m, wo, ng, lo, li);
+    } else if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC && is_rough_glass(m) {
+        p = dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng));
+    } else if HAS_THIN && m.kind == MAT_THIN && is_rough_glass(m) {
+        p = thin_pdf(m, lo, li);
     }
-    return select(0.0, p, p < F32_MAX);
-}
-
-// A rough glass's density in its local frame (0 for a smooth one, a delta).
-fn glass_pdf_local(m: Material, wo: vec3f, ng: vec3f, lo: vec3f, li: vec3f) -> f32 {
-    if HAS_DIELECTRIC && m.kind == MAT_DIELECTRIC && is_rough_glass(m) {
-        return dielectric_pdf(m, lo, li, eta_seen_from(m, wo, ng));
-    }
-    if HAS_THIN && m.kind == MAT_THIN && is_rough_glass(m) {
-        return thin_pdf(m, lo, li);
-    }
-    return 0.0;
-}
-
-// bsdf_pdf_1 of a glass: its reverse density in bsdf_evaluate_1, with no other kind's code.
-fn glass_pdf(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f) -> f32 {
-    let frame = shading_frame(wo, ng, ns);
-    let lo = wo * frame;
-    let li = wi * frame;
-    if !sides_ok(m, wo, wi, ng, lo, li) {
-        return 0.0;
-    }
-    let p = glass_pdf_local(m, wo, ng, lo, li);
     return select(0.0, p, p < F32_MAX);
 }
 
 // f·|cos θ_s| of (wo → wi) with the solid-angle densities of sampling wi from wo (pdf_dir) and
 // wo from wi (pdf_rev) in one call, as SmallVCM's BSDF::Evaluate: every connection and light
 // sample needs all three. Reflection-only kinds share one frame and side test; a transmission
-// event sees the surface from the other side, so glass takes its reverse density from glass_pdf.
+// event sees the surface from the other side, so glass takes its reverse density from bsdf_pdf_kinds.
 struct BsdfEval {
     f: vec3f,
     pdf_dir: f32,
@@ -421,7 +406,7 @@ fn bsdf_evaluate_1(m: Material, wo: vec3f, wi: vec3f, ng: vec3f, ns: vec3f, impo
         }
     }
     if (HAS_DIELECTRIC || HAS_THIN) && is_rough_glass(m) && (m.kind == MAT_DIELECTRIC || m.kind == MAT_THIN) {
-        e.pdf_rev = glass_pdf(m, wi, wo, ng, ns);
+        e.pdf_rev = bsdf_pdf_kinds(m, wi, wo, ng, ns, true);
     }
     if importance {
         e.f *= shading_correction(wo, wi, ng, ns);
