@@ -45,6 +45,7 @@ fn float_mod(i: vec2f, n: f32) -> vec2f {
 // under a lane mask, taken or not.
 fn wrap_texels(i: f32, n: u32, mode: u32) -> vec2u {
     let nf = f32(n);
+    // Columns beyond ±2²² texels (no real uv reaches them) are clamped, so float_mod stays exact.
     let c = clamp(vec2f(i, i + 1.0), vec2f(-4194304.0), vec2f(4194304.0));
     let p = float_mod(c, 2.0 * nf);
     let mirrored = select(2.0 * nf - 1.0 - p, p, p < vec2f(nf));

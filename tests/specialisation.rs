@@ -40,6 +40,16 @@ fn specialised_pipelines_render_the_general_pipelines_bits() {
 }
 
 #[test]
+fn delta_alpha_is_the_shaders() {
+    // The features record decides from DELTA_ALPHA which lobes the shaders may leave out: a
+    // smaller host value would call rough lobes smooth and drop code a path needs.
+    let src = duality::gpu::shader::module("bsdf");
+    let line = src.lines().find(|l| l.starts_with("const DELTA_ALPHA: f32 = ")).expect("bsdf.wgsl declares DELTA_ALPHA");
+    let wgsl: f32 = line.trim_start_matches("const DELTA_ALPHA: f32 = ").trim_end_matches(';').parse().unwrap();
+    assert_eq!(wgsl, duality::scene::DELTA_ALPHA);
+}
+
+#[test]
 fn features_record_sees_rough_and_diffuse_lobes() {
     use duality::scene::{mesh, Material};
     use glam::Vec3;

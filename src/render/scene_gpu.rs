@@ -231,7 +231,8 @@ impl SceneGpu {
     }
 
     /// `general`: pipelines built for every feature (all switches on but the camera's lens and
-    /// shading normals, every module composed in), whatever the scene has: the baseline that scene specialisation is measured against.
+    /// shading normals, every module composed in), whatever the scene has: the baseline that
+    /// scene specialisation is measured against.
     /// `layer_rows`: rows per layer of the data textures (`DataLayout::new`).
     pub fn build(gpu: &Gpu, scene: &Scene, general: bool, layer_rows: Option<u32>) -> Result<SceneGpu> {
         let device = &gpu.device;

@@ -126,7 +126,8 @@ impl TexRef {
     }
 }
 
-/// Below this GGX α a lobe is a delta (shaders/bsdf.wgsl `DELTA_ALPHA`).
+/// Below this GGX α a lobe is a delta (shaders/bsdf.wgsl `DELTA_ALPHA`; tests/specialisation.rs
+/// holds the two equal).
 pub const DELTA_ALPHA: f32 = 1e-4;
 
 impl Material {
