@@ -122,6 +122,13 @@ fn safe_inverse(d: vec3f) -> vec3f {
 // Traversal statistics (node visits, triangle tests): `bench` builds a counting variant.
 override COUNT_TRAVERSAL: bool = false;
 
+// Whether the scene has triangles (the host's `tri_count > 0`). Per-scene facts that guard code
+// are override constants, never branches on a uniform alone: Mesa 22.3's lavapipe inlines the
+// uniforms such a branch reads and may then build and compile a new shader at every pipeline
+// bind (lvp_execute.c `update_inline_shader_state`), the whole megakernel once per batch
+// (docs/performance.md, session 21; tests/uniform_branches.rs checks every stage for them).
+override HAS_TRIANGLES: bool = true;
+
 // Closest hit along o + t·d, t in (0, t_max); any_hit returns at the first one found.
 // 4-wide nodes (src/bvh/wide.rs): one fetch tests four child boxes (slab test with t_far widened
 // by 1 + 2γ(3) as in pbrt-v4, so rounding never culls a box that is hit); leaf children are
@@ -129,7 +136,7 @@ override COUNT_TRAVERSAL: bool = false;
 // (`WideBvh::stack_need` ≤ STACK_SIZE).
 fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
     var best = Hit(t_max_in, MISS, 0.0, 0.0);
-    if globals.tri_count == 0u {
+    if !HAS_TRIANGLES {
         return best;
     }
     let r = ray_pre(o, d);
@@ -166,7 +173,7 @@ struct HitPair {
 // others finish, instead of idling through two loops of max-over-lanes passes each.
 fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane: u32) -> HitPair {
     var closest = Hit(t0, MISS, 0.0, 0.0);
-    if globals.tri_count == 0u {
+    if !HAS_TRIANGLES {
         return HitPair(closest, false);
     }
     let r1 = ray_pre(o1, d1);
@@ -222,7 +229,7 @@ struct HitTriple {
 // any hit in (0, t1) and (0, t2), one after the other in one loop; a ray with t ≤ 0 is not traced.
 fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2: vec3f, d2: vec3f, t2: f32, lane: u32) -> HitTriple {
     var closest = Hit(t0, MISS, 0.0, 0.0);
-    if globals.tri_count == 0u {
+    if !HAS_TRIANGLES {
         return HitTriple(closest, false, false);
     }
     // The shadow rays present, in order, in (ra, ta) then (rb, tb): ray 2 moves up when ray 1 is absent.

@@ -11,14 +11,19 @@ struct CameraRay {
 fn camera_ray(raster: vec2f, u_lens: vec2f) -> CameraRay {
     let ndc = vec2f(2.0 * raster.x / f32(globals.width) - 1.0, 1.0 - 2.0 * raster.y / f32(globals.height));
     let d = globals.cam_forward + ndc.x * globals.tan_half_x * globals.cam_right + ndc.y * globals.tan_half_y * globals.cam_up;
-    if THIN_LENS && globals.lens_radius > 0.0 {
+    var ray = CameraRay(globals.cam_pos, normalize(d));
+    if THIN_LENS {
         // d has unit forward component, so the focus plane point is at focus_distance · d.
         let lens = globals.lens_radius * sample_concentric_disk(u_lens);
         let o = globals.cam_pos + lens.x * globals.cam_right + lens.y * globals.cam_up;
         let focus = globals.cam_pos + globals.focus_distance * d;
-        return CameraRay(o, normalize(focus - o));
+        // A pinhole camera of a thin-lens scene (the viewer can switch) keeps the pinhole ray:
+        // chosen by select, since a branch on the uniform radius alone makes lavapipe rebuild
+        // the shader at every bind (bvh.wgsl HAS_TRIANGLES).
+        let thin = globals.lens_radius > 0.0;
+        ray = CameraRay(select(ray.o, o, thin), select(ray.d, normalize(focus - o), thin));
     }
-    return CameraRay(globals.cam_pos, normalize(d));
+    return ray;
 }
 
 // Importance side of the pinhole camera (for light tracing and BDPT). With the image plane at
@@ -65,27 +70,24 @@ struct CameraConnection {
 }
 
 fn camera_connect(x: vec3f, u_lens: vec2f) -> CameraConnection {
-    var c = CameraConnection(globals.cam_pos, vec2f(0.0), 0.0, false);
-    if THIN_LENS && globals.lens_radius > 0.0 {
-        let l = globals.lens_radius * sample_concentric_disk(u_lens);
-        c.lens = globals.cam_pos + l.x * globals.cam_right + l.y * globals.cam_up;
-        let w = normalize(x - c.lens);
-        let cw = dot(w, globals.cam_forward);
-        if !(cw > 0.0) {
-            return c;
-        }
-        // The focus-plane point on the ray, projected through the lens centre.
-        let q = c.lens + w * (globals.focus_distance / cw);
-        let h = camera_project(normalize(q - globals.cam_pos));
-        c.raster = h.raster;
-        c.ok = h.ok;
-        c.cos_theta = cw;
-        return c;
-    }
     let h = camera_project(normalize(x - globals.cam_pos));
-    c.raster = h.raster;
-    c.cos_theta = h.cos_theta;
-    c.ok = h.ok;
+    var c = CameraConnection(globals.cam_pos, h.raster, h.cos_theta, h.ok);
+    if THIN_LENS {
+        let l = globals.lens_radius * sample_concentric_disk(u_lens);
+        let lens = globals.cam_pos + l.x * globals.cam_right + l.y * globals.cam_up;
+        let w = normalize(x - lens);
+        let cw = dot(w, globals.cam_forward);
+        // The focus-plane point on the ray, projected through the lens centre; none from
+        // behind the lens (cw ≤ 0).
+        let q = lens + w * (globals.focus_distance / cw);
+        let ht = camera_project(normalize(q - globals.cam_pos));
+        // Selected, not branched on the uniform radius (camera_ray says why).
+        let thin = globals.lens_radius > 0.0;
+        c.lens = select(c.lens, lens, thin);
+        c.raster = select(c.raster, ht.raster, thin);
+        c.cos_theta = select(c.cos_theta, cw, thin);
+        c.ok = select(c.ok, ht.ok && cw > 0.0, thin);
+    }
     return c;
 }
 

@@ -81,7 +81,7 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
     let u_light = vec3f(rng_next(&rng), rng_next2(&rng));
     let delta = is_delta_bsdf(m);
     let mp = merge_params();
-    if VERTEX_CONNECTION && (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !delta {
+    if VERTEX_CONNECTION && (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && HAS_LIGHTS && !delta {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);

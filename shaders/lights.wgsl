@@ -4,6 +4,11 @@
 override HAS_AREA_LIGHTS: bool = true;
 override HAS_POINT_LIGHTS: bool = true;
 override HAS_DIRECTIONAL_LIGHTS: bool = true;
+// Whether the light table is not empty, and whether an environment light is in it
+// (globals.env_light; the general pipelines' black placeholder environment is not): the host's
+// facts as override constants, not branches on uniforms (bvh.wgsl HAS_TRIANGLES says why).
+override HAS_LIGHTS: bool = true;
+override HAS_ENV_LIGHT: bool = true;
 
 // Walker–Vose alias table: O(1) choice of light i with probability pmf_i.
 fn sample_alias(u: f32, n: u32) -> u32 {
@@ -73,7 +78,7 @@ fn sample_area_point(tri: u32, u: vec2f) -> AreaPoint {
 fn sample_li(ref_p: vec3f, u_sel: f32, u3: vec3f) -> LightSample {
     let u = u3.yz;
     var s = LightSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, false, 0.0, 0.0, 0.0);
-    if globals.light_count == 0u {
+    if !HAS_LIGHTS {
         return s;
     }
     let light = load_light(sample_alias(u_sel, globals.light_count));
@@ -178,7 +183,7 @@ struct EmissionSample {
 fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
     let u_dir = u_dir3.yz;
     var e = EmissionSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, 0.0, 0.0, false, false, false, false);
-    if globals.light_count == 0u {
+    if !HAS_LIGHTS {
         return e;
     }
     let light = load_light(sample_alias(u_sel, globals.light_count));
@@ -301,7 +306,7 @@ struct EnvHit {
 
 fn env_hit(w: vec3f) -> EnvHit {
     var h = EnvHit(vec3f(0.0), 0.0, 0.0);
-    if HAS_ENVIRONMENT && globals.env_light != NO_LIGHT {
+    if HAS_ENVIRONMENT && HAS_ENV_LIGHT {
         let light = load_light(globals.env_light);
         h.le = env_le(w);
         h.pdf_li = light.pmf * env_pdf(w);

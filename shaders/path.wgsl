@@ -67,7 +67,7 @@ fn shade_surface(path: ptr<function, PathState>, p: u32, hit: Hit, shadow: ptr<f
     // Next-event estimation.
     let u_sel = rng_next(&rng);
     let u_light = vec3f(rng_next(&rng), rng_next2(&rng));
-    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && globals.light_count > 0u && !is_delta_bsdf(m) {
+    if (HAS_AREA_LIGHTS || HAS_POINT_LIGHTS || HAS_DIRECTIONAL_LIGHTS || HAS_ENVIRONMENT) && HAS_LIGHTS && !is_delta_bsdf(m) {
         let ls = sample_li(si.p, u_sel, u_light);
         if ls.pdf > 0.0 && any(ls.li > vec3f(0.0)) {
             let wi = normalize(ls.p - si.p);

@@ -71,22 +71,21 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
 }
 
 // Connection strategy images kept: Σ_{d ≤ depth} (d + 2).
+// None when strategy_depth is u32::MAX (selected, not branched on the uniform: bvh.wgsl
+// HAS_TRIANGLES).
 fn strategy_image_count() -> u32 {
-    if globals.strategy_depth == 0xffffffffu {
-        return 0u;
-    }
     let d = globals.strategy_depth;
-    return (d + 1u) * (d + 4u) / 2u;
+    return select((d + 1u) * (d + 4u) / 2u, 0u, d == 0xffffffffu);
 }
 
 // All strategy images kept: the connections', then (vertex merging) Σ_{1 ≤ d ≤ depth} d merges'.
 fn strategy_image_total() -> u32 {
     let n = strategy_image_count();
-    if n == 0u || !VERTEX_MERGING {
+    if !VERTEX_MERGING {
         return n;
     }
     let d = globals.strategy_depth;
-    return n + d * (d + 1u) / 2u;
+    return select(n + d * (d + 1u) / 2u, 0u, n == 0u);
 }
 
 fn add_sample(px: FilmPixel, v: vec3f) -> FilmPixel {

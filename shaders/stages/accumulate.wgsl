@@ -15,8 +15,11 @@ fn accumulate(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocati
 // Adds pixel i's samples of every pass layer; returns the largest (max channel).
 fn accumulate_pixel(i: u32, per_pass: u32) -> f32 {
     var largest = 0.0;
-    for (var layer = 0u; layer < batch.passes; layer++) {
-        let path = paths[layer * per_pass + i];
+    // Slot j = layer · per_pass + i: a loop variable that starts at the invocation's pixel, so
+    // that lavapipe does not take batch.passes for a loop bound to inline (bvh.wgsl
+    // HAS_TRIANGLES).
+    for (var j = i; j < batch.passes * per_pass; j += per_pass) {
+        let path = paths[j];
         let l = path.radiance;
         let pixel = linear_pixel(path.pixel);
         if !is_finite3(l) {

@@ -14,9 +14,10 @@ fn aov(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_inde
     var albedo = aov_film[3u * pixel];
     var normal = aov_film[3u * pixel + 1u];
     var depth = aov_film[3u * pixel + 2u];
-    for (var k = 0u; k < batch.passes; k++) {
+    // Slot l = pass · n + pixel, from the invocation's pixel on (accumulate.wgsl says why).
+    for (var l = pixel; l < batch.passes * n; l += n) {
         var rng = 0u;
-        let ray = camera_sample(k * n + pixel, &rng);
+        let ray = camera_sample(l, &rng);
         let hit = trace(ray.o, ray.d, F32_MAX, false, lane);
         if hit.tri == MISS {
             continue;

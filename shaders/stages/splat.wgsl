@@ -50,12 +50,17 @@ fn splat_pixel(i: u32, n: u32) -> f32 {
     var overflow = 0u;
     let images = 2u * strategy_image_total();
     var px = film[i];
-    for (var layer = 0u; layer < batch.passes; layer++) {
-        let v = fixed_value(ACC_SPLAT, layer * n + i, &overflow);
+    // Slot l = layer · n + i, image entry e = k · n + i: loop variables that start at the
+    // invocation's pixel, so that lavapipe does not take the uniform bounds for loop bounds to
+    // inline (bvh.wgsl HAS_TRIANGLES).
+    for (var l = i; l < batch.passes * n; l += n) {
+        let v = fixed_value(ACC_SPLAT, l, &overflow);
         largest = max(largest, max(v.x, max(v.y, v.z)));
         px = add_sample(px, v);
-        for (var k = 0u; k < images; k++) {
-            strategy_film[k * n + i] = add_sample(strategy_film[k * n + i], fixed_value(ACC_STRATEGY, strategy_slot(k, layer * n + i), &overflow));
+        var k = 0u;
+        for (var e = i; e < images * n; e += n) {
+            strategy_film[e] = add_sample(strategy_film[e], fixed_value(ACC_STRATEGY, strategy_slot(k, l), &overflow));
+            k += 1u;
         }
     }
     film[i] = px;

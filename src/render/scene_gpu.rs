@@ -537,6 +537,12 @@ impl SceneGpu {
             ("HAS_ROUGH_GLASS", b(self.features.glass_rough)),
             ("HAS_TRANSMISSION_MIX", b(self.features.transmission_mix)),
             ("HAS_ABSORPTION", b(self.features.absorption)),
+            // Facts the shaders once branched on through uniforms (Globals tri_count,
+            // light_count, env_light): as constants, so that lavapipe has no uniform-only branch
+            // to inline and rebuild the shader for at every bind (shaders/bvh.wgsl HAS_TRIANGLES).
+            ("HAS_TRIANGLES", b(self.tri_count > 0)),
+            ("HAS_LIGHTS", b(!self.lights.is_empty())),
+            ("HAS_ENV_LIGHT", b(self.env_light != crate::gpu::layout::NO_LIGHT)),
             ("DATA_LAYER_SHIFT", self.data_layout.layer_shift as f64),
             ("STACK_SPILL", b(self.wide_stack > crate::bvh::wide::STACK_REGS)),
         ]
