@@ -1,5 +1,7 @@
 //! Every #[repr(C)] struct shared with WGSL has naga's reflected size and member offsets.
 
+mod common;
+
 use duality::gpu::{layout::shared_layouts, shader};
 
 #[test]
@@ -27,55 +29,15 @@ fn rust_structs_match_naga_layout() {
     }
 }
 
-/// Every stage, composed for either normals variant, is valid WGSL that naga accepts.
+/// Every stage (the first-hit stage too), composed for either feature variant, is valid WGSL
+/// that naga accepts.
 #[test]
 fn every_stage_validates() {
-    let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate", "megakernel"];
-    let bidir = [
-        "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "index_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "intersect_shade_camera", "splat",
-        "megakernel_light", "megakernel_camera",
-    ];
-    for (normals, environment, textures, normal_map, alpha, merging) in [
-        ("normals", "environment", "textures", "normal_map", "alpha", "merging"),
-        ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none", "merging_none"),
-    ] {
-        for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
-            for stage in stages {
-                let path = format!("stages/{stage}");
-                let mut mods = vec![
-                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
-                    "interaction", "lights", "microfacet", "bsdf",
-                ];
-                if stage.starts_with("grid_") && merging == "merging_none" {
-                    continue; // the merge grid's stages exist only with merging
-                }
-                if bindings == "bindings_bdpt" {
-                    mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", merging]);
-                } else {
-                    mods.push("path");
-                }
-                mods.push(&path);
-                let src = shader::compose(&mods);
-                let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{stage}: {}", e.emit_to_string(&src)));
-                naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-                    .validate(&module)
-                    .unwrap_or_else(|e| panic!("{stage} ({normals}): {e:?}"));
-            }
-        }
-    }
-}
-
-/// The first-hit stage composes and validates for either feature variant.
-#[test]
-fn aov_stage_validates() {
-    for (normals, environment, textures, normal_map, alpha) in
-        [("normals", "environment", "textures", "normal_map", "alpha"), ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none")]
-    {
-        let src = shader::compose(&[
-            "types", "bindings_scene", "bindings_aov", normals, environment, textures, normal_map, alpha, "passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov",
-        ]);
-        let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("aov: {}", e.emit_to_string(&src)));
-        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all()).validate(&module).unwrap_or_else(|e| panic!("aov ({normals}): {e:?}"));
+    for (label, src) in common::stage_sources() {
+        let module = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(&src)));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{label}: {e:?}"));
     }
 }
 

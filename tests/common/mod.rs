@@ -285,3 +285,44 @@ pub mod chi2 {
         (chi2, cells, chi2_sf(chi2, (cells - 1.0).max(1.0)))
     }
 }
+
+/// Every compute stage's WGSL as the renderer composes it, for both feature variants (every
+/// feature module, and every `_none` stand-in): (label, source).
+pub fn stage_sources() -> Vec<(String, String)> {
+    use duality::gpu::shader;
+    let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate", "megakernel"];
+    let bidir = [
+        "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "index_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "intersect_shade_camera", "splat",
+        "megakernel_light", "megakernel_camera",
+    ];
+    let mut out = Vec::new();
+    for (normals, environment, textures, normal_map, alpha, merging) in [
+        ("normals", "environment", "textures", "normal_map", "alpha", "merging"),
+        ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none", "merging_none"),
+    ] {
+        for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
+            for stage in stages {
+                let path = format!("stages/{stage}");
+                let mut mods = vec![
+                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
+                    "interaction", "lights", "microfacet", "bsdf",
+                ];
+                if stage.starts_with("grid_") && merging == "merging_none" {
+                    continue; // the merge grid's stages exist only with merging
+                }
+                if bindings == "bindings_bdpt" {
+                    mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", merging]);
+                } else {
+                    mods.push("path");
+                }
+                mods.push(&path);
+                out.push((format!("{stage} ({bindings}, {normals})"), shader::compose(&mods)));
+            }
+        }
+        out.push((
+            format!("aov ({normals})"),
+            shader::compose(&["types", "bindings_scene", "bindings_aov", normals, environment, textures, normal_map, alpha, "passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov"]),
+        ));
+    }
+    out
+}
