@@ -82,3 +82,14 @@ fn data_texture_records_have_the_texel_counts_the_loaders_read() {
     assert_eq!(std::mem::size_of::<TexInfo>(), 16);
     assert_eq!(std::mem::size_of::<duality::gpu::layout::AliasEntry>(), 8);
 }
+
+/// A constant the host sets that no module declares is refused, not dropped: a misspelt name
+/// would leave the shader's default in force (switches default to on: right images, lost speed).
+/// Every render in the other tests passes its constants through the same check.
+#[test]
+#[should_panic(expected = "HAS_LIGTHS is declared by no shader module")]
+fn an_undeclared_override_is_refused() {
+    let kept = duality::gpu::shader::declared_overrides("override HAS_LIGHTS: bool = true;", &[("HAS_LIGHTS", 1.0)]);
+    assert_eq!(kept, [("HAS_LIGHTS", 1.0)]);
+    duality::gpu::shader::declared_overrides("override HAS_LIGHTS: bool = true;", &[("HAS_LIGHTS", 1.0), ("HAS_LIGTHS", 0.0)]);
+}

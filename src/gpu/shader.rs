@@ -100,12 +100,18 @@ pub fn compose(names: &[&str]) -> String {
 }
 
 /// The subset of `constants` that `source` declares as `override`s (wgpu rejects unknown ones).
+/// Panics on a name that no module declares: dropped silently, a misspelt name would leave the
+/// shader's default in force (most switches default to on, so the images stay right and only
+/// the speed is lost).
 pub fn declared_overrides<'a>(source: &str, constants: &[(&'a str, f64)]) -> Vec<(&'a str, f64)> {
-    constants
-        .iter()
-        .filter(|(name, _)| source.contains(&format!("override {name}:")))
-        .copied()
-        .collect()
+    let declares = |src: &str, name: &str| src.contains(&format!("override {name}:"));
+    for (name, _) in constants {
+        assert!(
+            MODULES.iter().any(|(_, m)| declares(m, name)),
+            "override constant {name} is declared by no shader module"
+        );
+    }
+    constants.iter().filter(|(name, _)| declares(source, name)).copied().collect()
 }
 
 /// Builds a module with naga's runtime checks (index clamping, loop counters, integer-division
