@@ -221,7 +221,7 @@ fn gpu_traversal_with_deep_stacks_matches_cpu() {
 
 /// The build runs in parallel (subtrees as rayon tasks, an arena filled in completion order,
 /// large nodes binned in chunks and split from a sample): the tree must not depend on the number
-/// of threads or their timing. 100 k triangles reach every parallel path (sampled splits from
+/// of threads or their timing, nor on whether it reuses its input's buffer (`build_owned`). 100 k triangles reach every parallel path (sampled splits from
 /// 1024 primitives, chunked binning from 65 536); the big tree must still find the closest hits.
 #[test]
 fn bvh_build_does_not_depend_on_threads() {
@@ -242,6 +242,14 @@ fn bvh_build_does_not_depend_on_threads() {
         assert!(w.nodes == one_wide.nodes, "wide nodes differ with {threads} threads");
         assert_eq!((w.stack_need, w.depth), (one_wide.stack_need, one_wide.depth));
     }
+    // The build over a buffer it reuses (what the renderer and `duality info` call) makes the
+    // same tree: its references are written over the positions in place.
+    let owned = bvh::Triangles::new(tris.iter().copied());
+    assert!(owned.as_slice() == &tris[..], "Triangles holds the positions it was given");
+    let b = bvh::build_owned(owned);
+    assert_eq!((b.binary_nodes, b.depth(), b.sah_cost()), (one.binary_nodes, one.depth(), one.sah_cost()), "build_owned's binary tree differs");
+    assert_eq!(b.order, one.order, "build_owned's triangle order differs");
+    assert!(b.wide().nodes == one_wide.nodes, "build_owned's wide nodes differ");
     let mut hits = 0;
     for r in &random_rays(&mut rng, 200) {
         let a = one.closest_hit(&tris, r).map(|h| h.t);

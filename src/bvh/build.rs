@@ -184,32 +184,97 @@ fn truncate(v: Vec4) -> [i32; 4] {
     }
 }
 
+/// The references' buffer: room for the wide tree too (whole 128-byte nodes), which reuses the
+/// references' pages, and for `Triangles`' 36-byte positions.
+fn prim_buffer(n: usize) -> Vec<Prim> {
+    vec_huge((2 * n).next_multiple_of(4))
+}
+
+/// Triangle `i`'s reference.
+#[inline(always)]
+fn reference(i: usize, t: &[Vec3; 3]) -> Prim {
+    let p = t.map(|v| v.extend(0.0));
+    let lo = p[0].min(p[1]).min(p[2]);
+    let hi = p[0].max(p[1]).max(p[2]);
+    Prim {
+        bounds: Aabb {
+            lo: lo.truncate().extend(f32::from_bits(i as u32 + INDEX_BIAS)),
+            hi,
+        },
+    }
+}
+
+/// Triangle positions (scene order) in a buffer that `build_owned` turns into its primitive
+/// references in place: on this project's virtual machines the first write to a fresh page costs
+/// about as much as the build's arithmetic (up to several ms per MB), and the pages its filler
+/// wrote are not faulted in again. 64 MB less fresh memory for 2 M triangles.
+pub struct Triangles {
+    buf: Vec<Prim>,
+    len: usize,
+}
+
+impl Triangles {
+    pub fn new(triangles: impl ExactSizeIterator<Item = [Vec3; 3]>) -> Triangles {
+        let len = triangles.len();
+        let mut buf = prim_buffer(len);
+        let base = buf.as_mut_ptr().cast::<[Vec3; 3]>();
+        let mut written = 0;
+        for (i, t) in triangles.enumerate().take(len) {
+            // SAFETY: 36 · len bytes fit the buffer's 32 · 2 · len; [Vec3; 3] needs 4-byte
+            // alignment and the buffer has 16.
+            unsafe { base.add(i).write(t) };
+            written += 1;
+        }
+        assert_eq!(written, len, "Triangles::new: the iterator gave fewer triangles than its length");
+        Triangles { buf, len }
+    }
+
+    pub fn as_slice(&self) -> &[[Vec3; 3]] {
+        // SAFETY: `new` wrote the first `len` positions; the buffer is not otherwise used until
+        // `build_owned` takes it.
+        unsafe { std::slice::from_raw_parts(self.buf.as_ptr().cast::<[Vec3; 3]>(), self.len) }
+    }
+}
+
 /// Builds the BVH over `triangles` (scene order): the binary SAH splits, each made once, and the
 /// 4-wide GPU tree assembled from them as they are made (`wide::assemble`).
 pub fn build(triangles: &[[Vec3; 3]]) -> Bvh {
     let start = Instant::now();
-    assert!(
-        triangles.len() < (0x6000_0000) as usize,
-        "BVH over {} triangles: at most 1.6 G",
-        triangles.len()
-    );
-    // Room for the wide tree too (whole 128-byte nodes), which reuses the references' pages.
-    let mut prims: Vec<Prim> = vec_huge((2 * triangles.len()).next_multiple_of(4));
-    triangles
-        .par_iter()
-        .enumerate()
-        .map(|(i, t)| {
-            let p = t.map(|v| v.extend(0.0));
-            let lo = p[0].min(p[1]).min(p[2]);
-            let hi = p[0].max(p[1]).max(p[2]);
-            Prim {
-                bounds: Aabb {
-                    lo: lo.truncate().extend(f32::from_bits(i as u32 + INDEX_BIAS)),
-                    hi,
-                },
-            }
-        })
-        .collect_into_vec(&mut prims);
+    check_count(triangles.len());
+    let mut prims = prim_buffer(triangles.len());
+    triangles.par_iter().enumerate().map(|(i, t)| reference(i, t)).collect_into_vec(&mut prims);
+    finish(prims, start)
+}
+
+/// `build` over triangles whose buffer it reuses: the references are written over the
+/// positions, in order (reference i, 32 bytes at 32 i, is written after position i, 36 bytes at
+/// 36 i, was read, and before any later position is: one pass, not parallel), and the wide tree
+/// over the references. The same tree as `build`'s.
+pub fn build_owned(triangles: Triangles) -> Bvh {
+    let start = Instant::now();
+    let Triangles { mut buf, len } = triangles;
+    check_count(len);
+    let base = buf.as_mut_ptr();
+    for i in 0..len {
+        // SAFETY: position i lies at bytes [36 i, 36 i + 36) and reference i goes to
+        // [32 i, 32 i + 32): that overlaps only positions < i, already read, and position i, read
+        // before the write; both lie within the capacity.
+        unsafe {
+            let t = base.cast::<[Vec3; 3]>().add(i).read();
+            base.add(i).write(reference(i, &t));
+        }
+    }
+    // SAFETY: the first `len` references were written above.
+    unsafe { buf.set_len(len) };
+    finish(buf, start)
+}
+
+fn check_count(n: usize) {
+    assert!(n < (0x6000_0000) as usize, "BVH over {n} triangles: at most 1.6 G");
+}
+
+/// The splits and the wide tree over the references `prims` (in scene order).
+fn finish(mut prims: Vec<Prim>, start: Instant) -> Bvh {
     let mut order = vec_huge(prims.len());
     let (wide, stats, root_area) = if prims.is_empty() {
         (wide::WideBvh { nodes: Vec::new(), stack_need: 0, depth: 0 }, wide::Stats::default(), 0.0)
@@ -277,7 +342,7 @@ impl<'p> Node<'p> {
     /// Chooses its split (partitioning its primitives), once.
     pub fn decide(&mut self) {
         if self.split.is_none() {
-            let s = split(self.prims, self.depth, &self.bounds, &self.cbounds);
+            let s = split(self.prims, self.depth, &self.bounds, &self.cbounds, None);
             debug_assert!(s.is_some() || self.prims.len() <= MAX_LEAF || self.depth + 2 >= MAX_DEPTH);
             self.split = Some(s);
         }
@@ -300,7 +365,7 @@ impl<'p> Node<'p> {
     /// Its two children, their splits not yet decided.
     pub fn children(mut self) -> (Node<'p>, Node<'p>) {
         self.decide();
-        let (mid, (lb, lcb), (rb, rcb)) = self.split.flatten().expect("children of a leaf");
+        let (mid, (lb, lcb), (rb, rcb), _) = self.split.flatten().expect("children of a leaf");
         let (l, r) = self.prims.split_at_mut(mid);
         let (o, d) = (self.offset, self.depth + 1);
         (Node::new(l, o, d, lb, lcb), Node::new(r, o + mid, d, rb, rcb))
@@ -339,14 +404,14 @@ fn flat(prims: &mut [Prim], offset: usize, depth: usize, bounds: &Aabb, s: Split
     let (lo, hi) = (bounds.lo.truncate().into(), bounds.hi.truncate().into());
     match s {
         None => out.push(FlatNode { lo, left_or_first: offset as u32, hi, count: prims.len() as u32 }),
-        Some((mid, (lb, lcb), (rb, rcb))) => {
+        Some((mid, (lb, lcb), (rb, rcb), sorted)) => {
             let idx = out.len();
             out.push(FlatNode { lo, left_or_first: 0, hi, count: 0 });
             let (left, right) = prims.split_at_mut(mid);
-            let ls = split(left, depth + 1, &lb, &lcb);
+            let ls = split(left, depth + 1, &lb, &lcb, sorted);
             flat(left, offset, depth + 1, &lb, ls, out);
             out[idx].left_or_first = out.len() as u32;
-            let rs = split(right, depth + 1, &rb, &rcb);
+            let rs = split(right, depth + 1, &rb, &rcb, sorted);
             flat(right, offset + mid, depth + 1, &rb, rs, out);
         }
     }
@@ -376,12 +441,14 @@ fn extent(prims: &[Prim]) -> (Aabb, Aabb) {
 }
 
 /// How a node is split: (number of primitives on the left, both sides' bounds and centroid
-/// bounds), or None for a leaf.
-type Split = Option<(usize, (Aabb, Aabb), (Aabb, Aabb))>;
+/// bounds, the axis along which both sides' primitives are in centroid order if known), or None
+/// for a leaf.
+type Split = Option<(usize, (Aabb, Aabb), (Aabb, Aabb), Option<usize>)>;
 
 /// `bounds` and `cbounds` (the centroids' bounds) come from the parent's partition pass, so
 /// each level reads its primitives twice (binning, partition) rather than three times.
-fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Split {
+/// `sorted`: an axis along which the primitives are known to be in centroid order.
+fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb, sorted: Option<usize>) -> Split {
     let n = prims.len();
     // The GPU stack holds MAX_DEPTH entries; past that a (slow but correct) big leaf.
     if n <= 1 || depth + 2 >= MAX_DEPTH {
@@ -391,14 +458,14 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
         return split_pair(prims, bounds, cbounds);
     }
     if n <= SWEEP_MAX {
-        return split_sweep(prims, bounds, cbounds);
+        return split_sweep(prims, bounds, cbounds, sorted);
     }
     let parted = if n >= SAMPLED {
         let binner = Binner::new(cbounds, BINS);
         let stride = if n >= SPARSE { SPARSE_STRIDE } else { SAMPLE_STRIDE };
         best_split::<BINS>(prims, stride, &binner, cbounds, bounds.area()).and_then(|b| {
             let (mid, l, r) = partition_with::<true>(prims, &binner, b.axis, b.bin);
-            (mid != 0 && mid != n).then_some((mid, l, r))
+            (mid != 0 && mid != n).then_some((mid, l, r, None))
         })
     } else if n < FEW_BINS_BELOW {
         binned::<FEW_BINS>(prims, bounds, cbounds)?
@@ -408,7 +475,7 @@ fn split(prims: &mut [Prim], depth: usize, bounds: &Aabb, cbounds: &Aabb) -> Spl
     // All centroids coincide (or one side came out empty): split by count so leaves stay small.
     Some(parted.unwrap_or_else(|| {
         let (l, r) = prims.split_at(n / 2);
-        (n / 2, extent(l), extent(r))
+        (n / 2, extent(l), extent(r), None)
     }))
 }
 
@@ -423,7 +490,7 @@ fn binned<const B: usize>(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> 
                 return None;
             }
             let (mid, lcb, rcb) = partition(prims, &binner, b.axis, b.bin);
-            Some((mid != 0 && mid != n).then_some((mid, (b.left, lcb), (b.right, rcb))))
+            Some((mid != 0 && mid != n).then_some((mid, (b.left, lcb), (b.right, rcb), None)))
         }
         None if n <= MAX_LEAF => None,
         None => Some(None),
@@ -434,7 +501,7 @@ fn binned<const B: usize>(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> 
 /// pbrt bins only that axis. An insertion sort by centroid (neighbours arrive nearly sorted),
 /// then every split position is evaluated exactly; the sorted order is the partition. Against
 /// binning all three axes: SAH cost +1 % on the 2 M-triangle test mesh, and a quarter less time.
-fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
+fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb, sorted: Option<usize>) -> Split {
     let n = prims.len();
     let e = cbounds.hi - cbounds.lo;
     let axis = if e.x >= e.y && e.x >= e.z {
@@ -444,38 +511,13 @@ fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
     } else {
         2
     };
-    // Sorted as (order-preserving key bits, index) pairs in one u64 each, then the primitives
-    // gathered once: moving 32-byte primitives in the insertion sort cost more than the sweep.
-    // NaN keys sort to one end (where does not matter, only that it is fixed).
-    let mut keys = [0u64; SWEEP_MAX];
-    for (i, (k, p)) in keys.iter_mut().zip(prims.iter()).enumerate() {
-        let b = p.centroid2().to_array()[axis].to_bits();
-        let ordered = if b >> 31 == 1 { !b } else { b | 0x8000_0000 };
-        *k = (ordered as u64) << 32 | i as u64;
-    }
-    let keys = &mut keys[..n];
-    let mut moved = false;
-    for i in 1..n {
-        let key = keys[i];
-        let mut j = i;
-        while j > 0 && keys[j - 1] > key {
-            keys[j] = keys[j - 1];
-            j -= 1;
-        }
-        moved |= j != i;
-        keys[j] = key;
-    }
-    // A child of a node swept on the same axis arrives sorted: nothing to gather.
-    if moved {
-        let mut sorted = [std::mem::MaybeUninit::<Prim>::uninit(); SWEEP_MAX];
-        for (s, &k) in sorted.iter_mut().zip(keys.iter()) {
-            s.write(prims[k as u32 as usize]);
-        }
-        // An element-wise copy: `copy_from_slice` of a run this short is a call into memcpy.
-        for (p, s) in prims.iter_mut().zip(sorted.iter()) {
-            // SAFETY: the first n entries were written above, and prims has n.
-            *p = unsafe { s.assume_init() };
-        }
+    // A child of a node swept on the same axis arrives sorted (ties in their order): nothing
+    // to sort. Otherwise sorted as (order-preserving key bits, index) pairs in one u64 each,
+    // then the primitives gathered once: moving 32-byte primitives in the insertion sort cost
+    // more than the sweep. NaN keys sort to one end (where does not matter, only that it is
+    // fixed).
+    if sorted != Some(axis) {
+        sort_by_centroid(prims, axis);
     }
     let mut right_area = [0f32; SWEEP_MAX];
     let mut acc = Aabb::EMPTY;
@@ -498,7 +540,42 @@ fn split_sweep(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
         return None;
     }
     let (l, r) = prims.split_at(best.1);
-    Some((best.1, extent(l), extent(r)))
+    Some((best.1, extent(l), extent(r), Some(axis)))
+}
+
+/// The primitives in the order of their centroids on `axis` (ties in their current order).
+fn sort_by_centroid(prims: &mut [Prim], axis: usize) {
+    let n = prims.len();
+    let mut keys = [0u64; SWEEP_MAX];
+    for (i, (k, p)) in keys.iter_mut().zip(prims.iter()).enumerate() {
+        // Loaded as scalars (as `Plane::left`): the same sum as the vector's lane.
+        let b = (lane(&p.bounds.lo, axis) + lane(&p.bounds.hi, axis)).to_bits();
+        let ordered = if b >> 31 == 1 { !b } else { b | 0x8000_0000 };
+        *k = (ordered as u64) << 32 | i as u64;
+    }
+    let keys = &mut keys[..n];
+    let mut moved = false;
+    for i in 1..n {
+        let key = keys[i];
+        let mut j = i;
+        while j > 0 && keys[j - 1] > key {
+            keys[j] = keys[j - 1];
+            j -= 1;
+        }
+        moved |= j != i;
+        keys[j] = key;
+    }
+    if moved {
+        let mut sorted = [std::mem::MaybeUninit::<Prim>::uninit(); SWEEP_MAX];
+        for (s, &k) in sorted.iter_mut().zip(keys.iter()) {
+            s.write(prims[k as u32 as usize]);
+        }
+        // An element-wise copy: `copy_from_slice` of a run this short is a call into memcpy.
+        for (p, s) in prims.iter_mut().zip(sorted.iter()) {
+            // SAFETY: the first n entries were written above, and prims has n.
+            *p = unsafe { s.assume_init() };
+        }
+    }
 }
 
 /// A pair splits only one way: the split binning would find (on the first axis where the
@@ -521,7 +598,7 @@ fn split_pair(prims: &mut [Prim], bounds: &Aabb, cbounds: &Aabb) -> Split {
         let c = 0.5 * p.centroid2();
         (p.bounds, Aabb { lo: c, hi: c })
     };
-    Some((1, side(&prims[0]), side(&prims[1])))
+    Some((1, side(&prims[0]), side(&prims[1]), None))
 }
 
 /// Per-axis bins: bounds and counts of the primitives whose centroid falls in each bin.

@@ -7,7 +7,7 @@ mod traverse;
 pub mod triangle;
 pub mod wide;
 
-pub use build::build;
+pub use build::{build, build_owned, Triangles};
 pub use traverse::{brute_force_closest, Hit, Ray};
 
 

@@ -461,8 +461,7 @@ fn next_chunk(n: u32, took: Duration, cap: u32) -> u32 {
 fn info(path: &Path) -> Result<()> {
     let scene = load_scene(path)?;
     let f = scene.features();
-    let tris: Vec<_> = scene.triangles.iter().map(|t| t.p).collect();
-    let bvh = crate::bvh::build(&tris);
+    let bvh = crate::bvh::build_owned(crate::bvh::Triangles::new(scene.triangles.iter().map(|t| t.p)));
     println!("scene       {}", path.display());
     println!("triangles   {}", scene.triangles.len());
     println!("materials   {}", scene.materials.len());
@@ -482,7 +481,7 @@ fn info(path: &Path) -> Result<()> {
         bvh.depth(),
         bvh.sah_cost(),
         bvh.build_seconds * 1e3,
-        tris.len() as f64 / bvh.build_seconds.max(1e-9) / 1e6
+        bvh.order.len() as f64 / bvh.build_seconds.max(1e-9) / 1e6
     );
     let wide = bvh.wide();
     println!(

@@ -267,8 +267,7 @@ impl SceneGpu {
                 uv1: true,
             };
         }
-        let tris: Vec<[Vec3; 3]> = scene.triangles.iter().map(|t| t.p).collect();
-        let bvh = bvh::build(&tris);
+        let bvh = bvh::build_owned(bvh::Triangles::new(scene.triangles.iter().map(|t| t.p)));
         let wide = bvh.wide();
         if wide.stack_need > bvh::wide::STACK_SIZE {
             bail!(
