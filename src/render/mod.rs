@@ -9,7 +9,7 @@ mod wavefront;
 pub use profiler::StageTimes;
 pub use scene_gpu::{DataLayout, SceneGpu, DATA_ROW};
 pub use scene_gpu::gpu_material as scene_gpu_material;
-pub use wavefront::{Renderer, CACHE_GROUP};
+pub use wavefront::{aov_modules, stage_modules, Renderer, CACHE_GROUP};
 
 use std::fmt;
 

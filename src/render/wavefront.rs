@@ -111,6 +111,33 @@ fn stage_list(integrator: Integrator, kernel: Kernel) -> Vec<(&'static str, bool
 /// `--connections cache` (the renderer builds them for that alone).
 const CACHE_STAGES: [&str; 2] = ["cache_light_vertices", "index_light_vertices"];
 
+/// The modules a wavefront or megakernel stage is composed of, in order, before its own
+/// (`stages/NAME`): path tracing's or the bidirectional integrators' (`merges`: VCM's and PPM's
+/// grid), with the control bindings where the stage writes dispatch sizes, and the feature
+/// modules the scene chose (`SceneGpu::feature_modules`). Also what tests/layout.rs validates.
+pub fn stage_modules(bidirectional: bool, merges: bool, control: bool, feature_modules: &[&'static str]) -> Vec<&'static str> {
+    let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
+    if control {
+        mods.push("bindings_control");
+    }
+    mods.extend(feature_modules);
+    mods.extend(["passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
+    if bidirectional {
+        mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", if merges { "merging" } else { "merging_none" }]);
+    } else {
+        mods.push("path");
+    }
+    mods
+}
+
+/// The AOV stage's modules, its own included.
+pub fn aov_modules(feature_modules: &[&'static str]) -> Vec<&'static str> {
+    let mut mods = vec!["types", "bindings_scene", "bindings_aov"];
+    mods.extend(feature_modules);
+    mods.extend(["passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov"]);
+    mods
+}
+
 fn cache_stages() -> Vec<(&'static str, bool)> {
     CACHE_STAGES.iter().map(|&name| (name, false)).collect()
 }
@@ -385,17 +412,7 @@ impl Renderer {
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
-            let mut mods = vec!["types", "bindings_scene", if bidirectional { "bindings_bdpt" } else { "bindings_wavefront" }];
-            if control {
-                mods.push("bindings_control");
-            }
-            mods.extend(&feature_modules);
-            mods.extend(["passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera", "interaction", "lights", "microfacet", "bsdf"]);
-            if bidirectional {
-                mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", if integrator.merges() { "merging" } else { "merging_none" }]);
-            } else {
-                mods.push("path");
-            }
+            let mut mods = stage_modules(bidirectional, integrator.merges(), control, &feature_modules);
             let path = format!("stages/{name}");
             mods.push(&path);
             let src = shader::compose(&mods);
@@ -425,10 +442,7 @@ impl Renderer {
                 bind_group_layouts: &[Some(&scene.layout), Some(&aov_layout), Some(&batch_layout)],
                 immediate_size: 0,
             });
-            let mut mods = vec!["types", "bindings_scene", "bindings_aov"];
-            mods.extend(&feature_modules);
-            mods.extend(["passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov"]);
-            let src = shader::compose(&mods);
+            let src = shader::compose(&aov_modules(&feature_modules));
             let constants = shader::declared_overrides(&src, &overrides);
             let pipeline = gpu.checked("building stage 'aov'", || {
                 let module = shader::create_module(&device, "aov", &src, gpu.shader_checks());

@@ -290,39 +290,31 @@ pub mod chi2 {
 /// feature module, and every `_none` stand-in): (label, source).
 pub fn stage_sources() -> Vec<(String, String)> {
     use duality::gpu::shader;
+    use duality::render::{aov_modules, stage_modules};
     let pt = ["generate", "intersect", "shade", "advance", "shadow", "accumulate", "megakernel"];
     let bidir = [
         "generate_light", "intersect", "shade_light", "advance", "connect", "cache_light_vertices", "index_light_vertices", "grid_count", "grid_scan", "grid_scatter", "grid_sort", "generate_camera", "shade_camera", "intersect_shade_camera", "splat",
         "megakernel_light", "megakernel_camera",
     ];
     let mut out = Vec::new();
-    for (normals, environment, textures, normal_map, alpha, merging) in [
-        ("normals", "environment", "textures", "normal_map", "alpha", "merging"),
-        ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none", "merging_none"),
+    for (normals, environment, textures, normal_map, alpha, merges) in [
+        ("normals", "environment", "textures", "normal_map", "alpha", true),
+        ("normals_none", "environment_none", "textures_none", "normal_map_none", "alpha_none", false),
     ] {
-        for (bindings, stages) in [("bindings_wavefront", &pt[..]), ("bindings_bdpt", &bidir[..])] {
+        let features = [normals, environment, textures, normal_map, alpha];
+        for (bidirectional, stages) in [(false, &pt[..]), (true, &bidir[..])] {
             for stage in stages {
-                let path = format!("stages/{stage}");
-                let mut mods = vec![
-                    "types", "bindings_scene", bindings, "bindings_control", normals, environment, textures, normal_map, alpha, "passes", "slots", "largest_sample", "rng", "math", "sampling", "bvh", "traversal_count", "camera",
-                    "interaction", "lights", "microfacet", "bsdf",
-                ];
-                if stage.starts_with("grid_") && merging == "merging_none" {
+                if stage.starts_with("grid_") && !merges {
                     continue; // the merge grid's stages exist only with merging
                 }
-                if bindings == "bindings_bdpt" {
-                    mods.extend(["mis", "splat", "connection", "light_path", "camera_path", "subpaths", "scan", merging]);
-                } else {
-                    mods.push("path");
-                }
+                // With the control bindings, whether the stage uses them or not: a superset.
+                let mut mods = stage_modules(bidirectional, merges, true, &features);
+                let path = format!("stages/{stage}");
                 mods.push(&path);
-                out.push((format!("{stage} ({bindings}, {normals})"), shader::compose(&mods)));
+                out.push((format!("{stage} (bidirectional {bidirectional}, {normals})"), shader::compose(&mods)));
             }
         }
-        out.push((
-            format!("aov ({normals})"),
-            shader::compose(&["types", "bindings_scene", "bindings_aov", normals, environment, textures, normal_map, alpha, "passes", "rng", "math", "sampling", "bvh", "traversal_count_none", "camera", "interaction", "stages/aov"]),
-        ));
+        out.push((format!("aov ({normals})"), shader::compose(&aov_modules(&features))));
     }
     out
 }
