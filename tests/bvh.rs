@@ -221,8 +221,9 @@ fn gpu_traversal_with_deep_stacks_matches_cpu() {
 
 /// The build runs in parallel (subtrees as rayon tasks, an arena filled in completion order,
 /// large nodes binned in chunks and split from a sample): the tree must not depend on the number
-/// of threads or their timing, nor on whether it reuses its input's buffer (`build_owned`). 100 k triangles reach every parallel path (sampled splits from
-/// 1024 primitives, chunked binning from 65 536); the big tree must still find the closest hits.
+/// of threads or their timing, nor on whether it reuses its input's buffer (`build_owned`).
+/// 100 k triangles reach every parallel path (sampled splits from 1024 primitives, chunked
+/// binning from 65 536); the big tree must still find the closest hits.
 #[test]
 fn bvh_build_does_not_depend_on_threads() {
     let mut rng = Pcg64::seed_from_u64(11);
