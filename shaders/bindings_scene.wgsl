@@ -49,9 +49,14 @@ fn tri_texel(tri: u32, k: u32) -> vec4f {
 }
 
 // A node's eight texels lie in one row (a row holds 512 nodes): its row and layer are computed
-// once and shared by the eight loads (about 1 % fewer instructions in PT on lavapipe).
+// once and shared by the loads (about 1 % fewer instructions in PT on lavapipe). The seventh
+// holds a link word per slot, child << LINK_CODE_BITS | code (src/bvh/wide.rs `Bvh4Node::gpu`):
+// 0 interior, 1 ..= 14 a leaf's triangle count, 15 (bvh.wgsl EMPTY_SLOT) nothing; the eighth is
+// not read.
+const LINK_CODE_BITS: u32 = 4u; // src/bvh/wide.rs GPU_CODE_BITS
 fn load_node(i: u32) -> Bvh4Node {
     let c = data_coords(8u * i);
+    let link = textureLoad(nodes, vec2u(c.x + 6u, c.y), c.z);
     return Bvh4Node(
         bitcast<vec4f>(textureLoad(nodes, vec2u(c.x, c.y), c.z)),
         bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 1u, c.y), c.z)),
@@ -59,8 +64,8 @@ fn load_node(i: u32) -> Bvh4Node {
         bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 3u, c.y), c.z)),
         bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 4u, c.y), c.z)),
         bitcast<vec4f>(textureLoad(nodes, vec2u(c.x + 5u, c.y), c.z)),
-        textureLoad(nodes, vec2u(c.x + 6u, c.y), c.z),
-        textureLoad(nodes, vec2u(c.x + 7u, c.y), c.z),
+        link >> vec4u(LINK_CODE_BITS),
+        link & vec4u((1u << LINK_CODE_BITS) - 1u),
     );
 }
 

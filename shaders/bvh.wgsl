@@ -13,7 +13,8 @@ const STACK_REGS: u32 = 8u; // src/bvh/wide.rs STACK_REGS
 // run under a mask on every push and pop.
 override STACK_SPILL: bool = true;
 var<workgroup> stack_spill: array<u32, WORKGROUP * (STACK_SIZE - STACK_REGS)>;
-const EMPTY_SLOT: u32 = 0xffffffffu;
+// A slot's count when it holds nothing, as load_node decodes it (src/bvh/wide.rs GPU_EMPTY).
+const EMPTY_SLOT: u32 = 15u;
 
 fn tri_vertex(tri: u32, k: u32) -> vec3f {
     return tri_texel(tri, k).xyz;

@@ -1,8 +1,9 @@
 // Structs shared with Rust (src/gpu/layout.rs, src/bvh/mod.rs); tests/layout.rs checks that
 // naga's layout of each matches the #[repr(C)] twin.
 
-// Four child boxes, SoA by axis (src/bvh/wide.rs): child k is interior node child[k] when
-// count[k] = 0, a leaf of triangles child[k] ..+ count[k], or nothing when count[k] = EMPTY_SLOT.
+// Four child boxes, SoA by axis (src/bvh/wide.rs), as load_node decodes them: child k is
+// interior node child[k] when count[k] = 0, a leaf of triangles child[k] ..+ count[k], or
+// nothing when count[k] = EMPTY_SLOT (bvh.wgsl).
 struct Bvh4Node {
     lo_x: vec4f,
     hi_x: vec4f,

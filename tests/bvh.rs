@@ -126,6 +126,35 @@ fn gpu_traversal_matches_cpu_reference() {
     }
 }
 
+/// The GPU's node (`Bvh4Node::gpu`) names each slot's child and count in one link word, and keeps
+/// the boxes; a leaf or an index past what the word holds is refused, never wrapped.
+#[test]
+fn gpu_nodes_name_the_same_children() {
+    use duality::bvh::wide::{Bvh4Node, EMPTY_SLOT, GPU_CODE_BITS, GPU_EMPTY, GPU_MAX_INDEX, GPU_MAX_LEAF};
+    let mut rng = Pcg64::seed_from_u64(11);
+    for n in [1, 5, 300, 20000] {
+        let tris = random_mesh(&mut rng, n);
+        let bvh = bvh::build(&tris);
+        for node in &bvh.wide().nodes {
+            let g = node.gpu().expect("a random mesh's tree fits the GPU's node");
+            assert_eq!((g.lo_x, g.hi_x, g.lo_y, g.hi_y, g.lo_z, g.hi_z), (node.lo_x, node.hi_x, node.lo_y, node.hi_y, node.lo_z, node.hi_z));
+            for k in 0..4 {
+                let (child, code) = (g.child[k] >> GPU_CODE_BITS, g.child[k] & ((1 << GPU_CODE_BITS) - 1));
+                if node.count[k] == EMPTY_SLOT {
+                    assert_eq!(code, GPU_EMPTY);
+                } else {
+                    assert_eq!((child, code), (node.child[k], node.count[k]), "{n} triangles: slot {k}");
+                }
+            }
+        }
+    }
+    let leaf = |child: u32, count: u32| Bvh4Node { child: [child, 0, 0, 0], count: [count, EMPTY_SLOT, EMPTY_SLOT, EMPTY_SLOT], ..Default::default() };
+    assert!(leaf(GPU_MAX_INDEX, GPU_MAX_LEAF).gpu().is_ok());
+    assert!(leaf(0, GPU_MAX_LEAF + 1).gpu().unwrap_err().contains("leaf of 15 triangles"));
+    assert!(leaf(GPU_MAX_INDEX + 1, 1).gpu().unwrap_err().contains("BVH index"));
+    assert!(leaf(GPU_MAX_INDEX + 1, 0).gpu().is_err(), "an interior child's index is checked too");
+}
+
 /// The 4-wide GPU tree holds every triangle exactly once, each child box contains its subtree's
 /// triangles, and the host's stack bound is what a traversal that visits everything really needs.
 #[test]

@@ -57,7 +57,9 @@ fn shared_constants_match() {
     };
     assert_eq!(value("STACK_SIZE"), duality::bvh::wide::STACK_SIZE as u64);
     assert_eq!(value("STACK_REGS"), duality::bvh::wide::STACK_REGS as u64);
-    assert_eq!(value("EMPTY_SLOT"), duality::bvh::wide::EMPTY_SLOT as u64);
+    // The GPU's node codes an empty slot in its link word (src/bvh/wide.rs `Bvh4Node::gpu`).
+    assert_eq!(value("EMPTY_SLOT"), duality::bvh::wide::GPU_EMPTY as u64);
+    assert_eq!(value("LINK_CODE_BITS"), duality::bvh::wide::GPU_CODE_BITS as u64);
     assert_eq!(value("WORKGROUP"), layout::WORKGROUP as u64);
     assert_eq!(value("CACHE_GROUP"), duality::render::CACHE_GROUP as u64);
     assert_eq!(1u64 << value("DATA_ROW_SHIFT"), duality::render::DATA_ROW as u64);

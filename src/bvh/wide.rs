@@ -48,6 +48,40 @@ pub struct Bvh4Node {
     pub count: [u32; 4],
 }
 
+/// Bits of a GPU node's link word (`Bvh4Node::gpu`) that hold the slot's code: 0 for an interior
+/// child, the triangle count of a leaf (1 ..= `GPU_MAX_LEAF`), or `GPU_EMPTY`.
+pub const GPU_CODE_BITS: u32 = 4;
+pub const GPU_EMPTY: u32 = (1 << GPU_CODE_BITS) - 1;
+/// The largest leaf the GPU's node names (the builder makes none past MAX_LEAF = 8 above its
+/// depth limit).
+pub const GPU_MAX_LEAF: u32 = GPU_EMPTY - 1;
+/// Child and triangle indices the link word holds.
+pub const GPU_MAX_INDEX: u32 = (1 << (32 - GPU_CODE_BITS)) - 1;
+
+impl Bvh4Node {
+    /// The node as the GPU reads it (shaders/bindings_scene.wgsl `load_node`): the boxes, then
+    /// one link word per slot, child index << GPU_CODE_BITS | code, in `child`; `count` is
+    /// never read there (seven texels loaded of the eight, not eight: lavapipe gathers each
+    /// texel lane by lane). Fails for an index or a leaf past what the word holds.
+    pub fn gpu(&self) -> Result<Bvh4Node, String> {
+        let mut g = *self;
+        for k in 0..4 {
+            let code = match self.count[k] {
+                EMPTY_SLOT => GPU_EMPTY,
+                c if c > GPU_MAX_LEAF => return Err(format!("a BVH leaf of {c} triangles, over the {GPU_MAX_LEAF} a GPU node names (the builder's depth limit was reached)")),
+                c => c,
+            };
+            let child = if code == GPU_EMPTY { 0 } else { self.child[k] };
+            if child > GPU_MAX_INDEX {
+                return Err(format!("BVH index {child}, over the {GPU_MAX_INDEX} a GPU node names"));
+            }
+            g.child[k] = child << GPU_CODE_BITS | code;
+            g.count[k] = 0;
+        }
+        Ok(g)
+    }
+}
+
 pub struct WideBvh {
     pub nodes: Vec<Bvh4Node>,
     /// Stack entries the GPU traversal needs at most on this tree (≤ `STACK_SIZE` or refused).
