@@ -400,9 +400,12 @@ impl SceneGpu {
                 verts.push([t.p[k].x, t.p[k].y, t.p[k].z, w[k]]);
             }
         }
-        let gpu_nodes: Vec<bvh::wide::Bvh4Node> = {
+        // The nodes in the GPU's form (link words), a copy dropped once uploaded.
+        let nodes_texture = {
             use rayon::prelude::*;
-            wide.nodes.par_iter().map(|n| n.gpu()).collect::<Result<_, String>>().map_err(|e| anyhow::anyhow!("{}: {e}", scene.path.display()))?
+            let gpu_nodes: Vec<bvh::wide::Bvh4Node> =
+                wide.nodes.par_iter().map(|n| n.gpu()).collect::<Result<_, String>>().map_err(|e| anyhow::anyhow!("{}: {e}", scene.path.display()))?;
+            data_texture(gpu, &data_layout, "bvh nodes", &gpu_nodes, scene)?
         };
         let (materials, tex_refs) = gpu_materials(scene, features.textures);
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
@@ -414,7 +417,7 @@ impl SceneGpu {
         // (binding, data texture): 6 (normals), 7–9 (environment) and 10–14 (textures, normal
         // maps) exist only with the feature.
         let mut data_textures = vec![
-            (1, data_texture(gpu, &data_layout, "bvh nodes", &gpu_nodes, scene)?),
+            (1, nodes_texture),
             (2, data_texture(gpu, &data_layout, "triangle vertices", &verts, scene)?),
             (3, data_texture(gpu, &data_layout, "materials", &materials, scene)?),
             (4, data_texture(gpu, &data_layout, "lights", &lights, scene)?),
