@@ -103,7 +103,8 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
                 if !ls.is_delta {
                     target_p = offset_ray_origin(ls.p, ls.p_err, ls.n, o - ls.p);
                 }
-                push_connection(ConnectionRay(o, target_p - o, (*path).pixel, c, 1u | (t << 16u), w), CONNECT_NOW);
+                // The camera megakernel traces it with the next extension ray; the wavefront queues it.
+                push_connection(ConnectionRay(o, target_p - o, (*path).pixel, c, 1u | (t << 16u), w), CONNECT_WITH_VERTEX);
             }
         }
     }

@@ -6,10 +6,11 @@ override INLINE_CONNECTIONS: bool = false;
 var<private> inline_lane: u32;
 var<private> inline_connections: u32;
 
-// Where a megakernel's connection is traced (push_connection's `wait`): at once, or, in a light
-// megakernel, with the next extension ray in one traversal loop (subpaths.wgsl): a light vertex's
-// camera connection (t = 1), and light tracing's light point (s = 1, t = 1) of a subpath just
-// started. Each waits in its own slot, for one pass of the loop at most; t = 0 when empty.
+// Where a megakernel's connection is traced (push_connection's `wait`): at once, or with the
+// subpath's next extension ray in one traversal loop (subpaths.wgsl `trace_extension`): a light
+// vertex's camera connection (t = 1) and a camera vertex's light sample (s = 1) wait in the
+// vertex slot, light tracing's light point (s = 1, t = 1) of a subpath just started in its own.
+// Each waits for one pass of the loop at most; t = 0 when empty.
 const CONNECT_NOW: u32 = 0u;
 const CONNECT_WITH_VERTEX: u32 = 1u;
 const CONNECT_WITH_LIGHT_POINT: u32 = 2u;

@@ -11,12 +11,7 @@ fn trace_subpaths(camera: bool, lane: u32) {
         // waiting (no extension ray then).
         var live = true;
         loop {
-            var hit: Hit;
-            if camera {
-                hit = trace(path.origin, path.dir, F32_MAX, false, lane);
-            } else {
-                hit = trace_light_extension(path.origin, path.dir, select(0.0, F32_MAX, live), lane);
-            }
+            let hit = trace_extension(path.origin, path.dir, select(0.0, F32_MAX, live), lane);
             if !live {
                 break;
             }
@@ -30,8 +25,6 @@ fn trace_subpaths(camera: bool, lane: u32) {
             if !alive {
                 if next_slot(&p, run.y) {
                     path = start_subpath(camera, p);
-                } else if camera {
-                    break;
                 } else {
                     live = false;
                 }
@@ -41,11 +34,12 @@ fn trace_subpaths(camera: bool, lane: u32) {
     count_rays(rays, inline_connections);
 }
 
-// A light subpath's extension ray (t_max 0: none) and the connections waiting for it
-// (connection.wgsl), traced in one loop: a SIMD group runs a loop until its last lane is done,
-// so one loop over each lane's rays costs less than a loop per ray (`trace_pair`). Only light
-// tracing's subpaths start with a light point connection, so BDPT's need one shadow ray.
-fn trace_light_extension(o: vec3f, d: vec3f, t_max: f32, lane: u32) -> Hit {
+// A subpath's extension ray (t_max 0: none) and the connections waiting for it (connection.wgsl),
+// traced in one loop: a SIMD group runs a loop until its last lane is done, so one loop over each
+// lane's rays costs less than a loop per ray (`trace_pair`). What waits: a light vertex's camera
+// connection (t = 1), a camera vertex's light sample (s = 1), and light tracing's light point
+// connection of a subpath just started; so BDPT's and VCM's subpaths need one shadow ray.
+fn trace_extension(o: vec3f, d: vec3f, t_max: f32, lane: u32) -> Hit {
     let tv = vertex_connection_t;
     let tl = light_point_connection_t;
     vertex_connection_t = 0.0;

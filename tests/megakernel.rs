@@ -1,6 +1,7 @@
 //! The megakernels (one loop per invocation over its subpaths' bounces, the subpath in
-//! registers, connections traced where they are made: on CPU adapters the default for path
-//! tracing and light subpaths, `Kernel::Mixed` for BDPT's camera subpaths) run the
+//! registers, connections traced where they are made or with the next extension ray: on CPU
+//! adapters the default for path tracing, light tracing and BDPT; `Kernel::Mixed` traces BDPT's
+//! camera subpaths by the wavefront) run the
 //! wavefront's arithmetic (shaders/path.wgsl, light_path.wgsl, camera_path.wgsl) in another
 //! order of dispatches: every integrator must give bitwise the same image and trace the same rays,
 //! on scenes with glass, textures and an environment map, for whole-image batches and for
@@ -27,8 +28,8 @@ fn assert_same(scene: &str, runs: &[(Integrator, Connections, Option<u32>)]) {
         assert!(bits(&wave) == bits(&mega), "{what}: megakernel and wavefront differ");
         assert_eq!((ws.rays, ws.shadow_rays), (ms.rays, ms.shadow_rays), "{what}: not the same rays");
         if integrator.bidirectional_camera() {
-            // Light subpaths by the megakernel, camera subpaths by the wavefront (BDPT's `auto` on
-            // CPU adapters): the light vertices the camera pass reads are the same.
+            // Light subpaths by the megakernel, camera subpaths by the wavefront (`mixed`): the
+            // light vertices the camera pass reads are the same.
             let (mixed, xs) = common::render(&gpu, &scene, RenderSettings { kernel: Kernel::Mixed, ..s }, 3);
             assert!(bits(&wave) == bits(&mixed), "{what}: mixed kernels and wavefront differ");
             assert_eq!((ws.rays, ws.shadow_rays), (xs.rays, xs.shadow_rays), "{what}: mixed kernels: not the same rays");

@@ -88,8 +88,8 @@ pub struct SettingsArgs {
     /// How subpaths are dispatched: `wavefront` (a dispatch per stage and bounce, per-stage GPU
     /// times), `megakernel` (one loop per invocation, the subpath in registers), `mixed` (light
     /// subpaths by the megakernel, camera subpaths by the wavefront) or `auto` (on CPU adapters
-    /// such as lavapipe, for images of 64² pixels and up, the megakernel for path tracing and
-    /// light tracing, `mixed` for BDPT; the wavefront otherwise). Same image either way.
+    /// such as lavapipe, for images of 64² pixels and up, the megakernel for path tracing, light
+    /// tracing and BDPT; the wavefront otherwise). Same image either way.
     #[arg(long, value_enum, default_value_t = Kernel::Auto)]
     pub kernel: Kernel,
     /// Vertex merging's initial radius in scene units (vcm, ppm) [default: 0.003 × the radius

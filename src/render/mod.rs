@@ -125,10 +125,9 @@ pub fn strategy_of(k: u32, depth: u32) -> Strategy {
 /// How subpaths' bounces are dispatched, per subpath pass (camera paths, light subpaths).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Kernel {
-    /// On CPU adapters (lavapipe), for images of 64² pixels and up, the megakernel for path
-    /// tracing's paths and for light tracing's and BDPT's light subpaths, the wavefront for
-    /// BDPT's camera subpaths and for VCM and PPM; the wavefront everywhere else (where each
-    /// measured faster).
+    /// On CPU adapters (lavapipe), for images of 64² pixels and up, the megakernels for path
+    /// tracing, light tracing and BDPT, the wavefront for VCM and PPM; the wavefront everywhere
+    /// else (where each measured faster).
     Auto,
     /// One dispatch per stage and bounce (generate, intersect, shade, advance, shadow), the state
     /// in storage between them: what a GPU wants, and per-stage GPU times.

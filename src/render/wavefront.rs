@@ -236,17 +236,15 @@ impl Renderer {
         }
         let integrator = settings.integrator;
         let bidirectional = integrator != Integrator::Pt;
-        // Where each measured faster (docs/performance.md, sessions 9 and 13): on a CPU adapter,
-        // images of 64² pixels and up, the megakernel for path tracing's paths and for light
-        // tracing's and BDPT's light subpaths, the wavefront for BDPT's camera subpaths (their
-        // megakernel traces each connection inside the loop over light vertices, most lanes
-        // idle) and for VCM and PPM (no gain measured). Below 64² a batch is many passes of few
-        // pixels and the wavefront was faster (1.3–2.2× at 24×18). On GPUs queues keep the SIMD
-        // lanes coherent and a megakernel's registers cost occupancy.
+        // Where each measured faster (docs/performance.md, sessions 9, 13 and 24): on a CPU
+        // adapter, images of 64² pixels and up, the megakernels for path tracing, light tracing
+        // and BDPT (since its camera megakernel traces each light sample with the next extension
+        // ray), the wavefront for VCM and PPM (no gain measured). Below 64² a batch is many
+        // passes of few pixels and the wavefront was faster (1.3–2.2× at 24×18). On GPUs queues
+        // keep the SIMD lanes coherent and a megakernel's registers cost occupancy.
         let cpu_auto = gpu.info.device_type == wgpu::DeviceType::Cpu && pixels >= MEGAKERNEL_MIN_PIXELS;
         let kernel = match settings.kernel {
             Kernel::Auto if !cpu_auto || integrator.merges() => Kernel::Wavefront,
-            Kernel::Auto if integrator == Integrator::Bdpt => Kernel::Mixed,
             Kernel::Auto => Kernel::Megakernel,
             k => k,
         };
