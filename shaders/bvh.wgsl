@@ -147,13 +147,12 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
     var top1 = vec4u(0u);
     let spill = lane * (STACK_SIZE - STACK_REGS);
     var sp = 1u;
+    var pend = no_pending();
     var visits = 0u;
     var tests = 0u;
     loop {
-        if sp == 0u {
-            break;
-        }
-        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &visits, &tests) {
+        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
+        if traversal_done(sp, pend) {
             break;
         }
     }
@@ -188,11 +187,12 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
     var top1 = vec4u(0u);
     let spill = lane * (STACK_SIZE - STACK_REGS);
     var sp = select(0u, 1u, t0 > 0.0);
+    var pend = no_pending();
     var rays = sp;
     var visits = 0u;
     var tests = 0u;
     loop {
-        if sp == 0u {
+        if traversal_done(sp, pend) {
             if !second {
                 break;
             }
@@ -208,9 +208,7 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
             sp = 1u;
             rays += 1u;
         }
-        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &visits, &tests) {
-            sp = 0u;
-        }
+        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
     }
     count_traversal(rays, visits, tests);
     if any_hit {
@@ -250,12 +248,13 @@ fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2
     var top1 = vec4u(0u);
     let spill = lane * (STACK_SIZE - STACK_REGS);
     var sp = select(0u, 1u, t0 > 0.0);
+    var pend = no_pending();
     var rays = sp;
     var shadows = 0u;
     var visits = 0u;
     var tests = 0u;
     loop {
-        if sp == 0u {
+        if traversal_done(sp, pend) {
             if !(ta > 0.0) {
                 break;
             }
@@ -279,9 +278,7 @@ fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2
             rays += 1u;
             shadows += 1u;
         }
-        if visit_node(r, inv_d, any_hit, &best, &top0, &top1, &sp, spill, &visits, &tests) {
-            sp = 0u;
-        }
+        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
     }
     count_traversal(rays, visits, tests);
     if shadows == 0u {
@@ -295,15 +292,78 @@ fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2
     return HitTriple(closest, first_occluded, last_occluded);
 }
 
-// One step of a traversal: pops the top node, tests the triangles of its leaf children against
-// *best (the closest so far, or the first found when any_hit) and pushes its interior children
-// still in reach, counting the visit and the tests (COUNT_TRAVERSAL). True when an any-hit ray
-// found its hit (the traversal is then done).
-fn visit_node(
+// While-while traversal (Aila and Laine 2009, §3): a round visits nodes until the invocation has
+// leaf triangles to test (or nothing left), then tests them. A CPU adapter runs every loop body
+// under a mask until its last lane leaves, at least once: testing each visit's triangles in a
+// loop inside the node loop cost a pass of the whole triangle test at every visit, though at
+// three visits in five no lane of the 8 had a triangle (glass-sphere; docs/performance.md,
+// session 25). Here the triangle loop runs once a round, when most lanes have triangles.
+// What a visit leaves to its round: the run of its hit leaf children's triangles, and its hit
+// interior children, pushed only once those triangles are tested (at the next visit's start),
+// so that a hit among them culls them first: the same nodes in the same order as one visit at
+// a time (tests/bvh.rs holds both to the same hits, bit for bit).
+struct Pending {
+    child: vec4u,
+    // p1, p2, p3: prefix sums of the hit leaf children's counts (j → child k); w: the run.
+    run: vec4u,
+    // Entry distances of the hit interior children, −1 for the others.
+    inner: vec4f,
+}
+
+// Rounds (true) or one visit at a time with its triangles (false): on a shallow tree (the
+// host's choice, src/render/scene_gpu.rs) most visits reach leaves, and rounds cost more than
+// they save (docs/performance.md, session 25).
+override WHILE_WHILE: bool = true;
+
+fn no_pending() -> Pending {
+    return Pending(vec4u(0u), vec4u(0u), vec4f(-1.0));
+}
+
+// Nothing on the stack and nothing still to push: the ray's traversal is over.
+fn traversal_done(sp: u32, pend: Pending) -> bool {
+    return sp == 0u && !any(pend.inner >= vec4f(0.0));
+}
+
+// One round (see Pending); counts visits and tests (COUNT_TRAVERSAL). An any-hit ray that
+// found its hit ends its traversal here.
+fn traverse_round(
     r: RayPre, inv_d: vec3f, any_hit: bool, best: ptr<function, Hit>,
+    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, pend: ptr<function, Pending>,
+    spill: u32, visits: ptr<function, u32>, tests: ptr<function, u32>,
+) {
+    if WHILE_WHILE {
+        loop {
+            push_pending(pend, (*best).t, top0, top1, sp, spill);
+            if *sp == 0u {
+                break;
+            }
+            visit_boxes(r, inv_d, (*best).t, pend, top0, top1, sp, spill, visits);
+            if (*pend).run.w > 0u {
+                break;
+            }
+        }
+    } else {
+        // One visit, its triangles, then its interior children (never called when done).
+        visit_boxes(r, inv_d, (*best).t, pend, top0, top1, sp, spill, visits);
+    }
+    if test_leaves(r, any_hit, best, *pend, tests) {
+        *sp = 0u;
+        (*pend).inner = vec4f(-1.0);
+    }
+    (*pend).run = vec4u(0u);
+    if !WHILE_WHILE {
+        push_pending(pend, (*best).t, top0, top1, sp, spill);
+    }
+}
+
+// Pops the top node and tests its four child boxes (slab test with t_far widened by 1 + 2γ(3)
+// as in pbrt-v4, so rounding never culls a box that is hit): the hit leaf children's run and
+// the hit interior children go to *pend.
+fn visit_boxes(
+    r: RayPre, inv_d: vec3f, best_t: f32, pend: ptr<function, Pending>,
     top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, spill: u32,
-    visits: ptr<function, u32>, tests: ptr<function, u32>,
-) -> bool {
+    visits: ptr<function, u32>,
+) {
     if COUNT_TRAVERSAL {
         *visits += 1u;
     }
@@ -335,21 +395,30 @@ fn visit_node(
     let far_z = select(tz0, tz1, pos.z);
     let enter = max_sel(max_sel(near_x, near_y), max_sel(near_z, vec4f(0.0)));
     let exit = min_sel(min_sel(far_x, far_y), far_z) * widen;
-    let hit = enter <= min_sel(exit, vec4f((*best).t)) & (n.count != vec4u(EMPTY_SLOT));
-    // Leaves first: a closer hit shrinks best.t before any subtree is pushed. The triangles
-    // of all hit leaf children form one run per invocation (j → child k by the prefix sums
-    // of their counts), so invocations that run in lockstep (a SIMD group on a CPU adapter,
-    // a warp on a GPU) test their own leaves together instead of one child slot at a time.
+    let hit = enter <= min_sel(exit, vec4f(best_t)) & (n.count != vec4u(EMPTY_SLOT));
+    // The triangles of all hit leaf children form one run per invocation, so invocations that
+    // run in lockstep (a SIMD group on a CPU adapter, a warp on a GPU) test their own leaves
+    // together instead of one child slot at a time.
     let c = select(vec4u(0u), n.count, hit & (n.count != vec4u(0u)));
     let p1 = c.x;
     let p2 = p1 + c.y;
     let p3 = p2 + c.z;
-    let run = p3 + c.w;
+    (*pend).child = n.child;
+    (*pend).run = vec4u(p1, p2, p3, p3 + c.w);
+    (*pend).inner = select(vec4f(-1.0), enter, hit & (n.count == vec4u(0u)));
+}
+
+// The pending run's triangles against *best (the closest so far, or the first found when
+// any_hit); true when an any-hit ray found its hit.
+fn test_leaves(r: RayPre, any_hit: bool, best: ptr<function, Hit>, pend: Pending, tests: ptr<function, u32>) -> bool {
+    let p1 = pend.run.x;
+    let p2 = pend.run.y;
+    let p3 = pend.run.z;
+    let run = pend.run.w;
     var found = false;
-    // The exit test at the bottom: a CPU adapter runs a loop's body under a mask until no lane
-    // is left, so a test at the top costs one more pass of the whole triangle test after the
-    // last lane's last triangle (max(run) + 1 passes instead of max(run, 1); ~8 % of PT's time
-    // on the Cornell box, docs/performance.md).
+    // The exit test at the bottom: a test at the top would cost one more pass of the whole
+    // triangle test after the last lane's last triangle (~8 % of PT's time on the Cornell box,
+    // docs/performance.md).
     var j = 0u;
     loop {
         if j < run {
@@ -357,13 +426,13 @@ fn visit_node(
             let in2 = j >= p2;
             let in3 = j >= p3;
             let start = select(select(select(0u, p1, in1), p2, in2), p3, in3);
-            let first = select(select(select(n.child.x, n.child.y, in1), n.child.z, in2), n.child.w, in3);
+            let first = select(select(select(pend.child.x, pend.child.y, in1), pend.child.z, in2), pend.child.w, in3);
             let i = first + j - start;
             if COUNT_TRAVERSAL {
                 *tests += 1u;
             }
             let h = intersect_triangle(r, (*best).t, tri_vertex(i, 0u), tri_vertex(i, 1u), tri_vertex(i, 2u));
-            if h.x > 0.0 && alpha_present(i, h.y, h.z, o, r.d) {
+            if h.x > 0.0 && alpha_present(i, h.y, h.z, r.o, r.d) {
                 *best = Hit(h.x, i, h.y, h.z);
                 found = true;
                 if any_hit {
@@ -376,18 +445,22 @@ fn visit_node(
             break;
         }
     }
-    if any_hit && found {
-        return true;
-    }
-    // Interior children still in reach, sorted far to near by a sorting network (no
-    // per-invocation indexing), pushed farthest first so the nearest is popped next.
-    let inner = hit & (n.count == vec4u(0u)) & (enter <= vec4f((*best).t));
-    if any(inner) {
-        let dist = select(vec4f(-1.0), enter, inner);
-        var d0 = dist.x; var c0 = n.child.x;
-        var d1 = dist.y; var c1 = n.child.y;
-        var d2 = dist.z; var c2 = n.child.z;
-        var d3 = dist.w; var c3 = n.child.w;
+    return any_hit && found;
+}
+
+// The pending interior children still in reach of best_t, sorted far to near by a sorting
+// network (no per-invocation indexing), pushed farthest first so the nearest is popped next.
+fn push_pending(
+    pend: ptr<function, Pending>, best_t: f32,
+    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, spill: u32,
+) {
+    let dist = select(vec4f(-1.0), (*pend).inner, (*pend).inner <= vec4f(best_t));
+    (*pend).inner = vec4f(-1.0);
+    if any(dist >= vec4f(0.0)) {
+        var d0 = dist.x; var c0 = (*pend).child.x;
+        var d1 = dist.y; var c1 = (*pend).child.y;
+        var d2 = dist.z; var c2 = (*pend).child.z;
+        var d3 = dist.w; var c3 = (*pend).child.w;
         sort_pair(&d0, &c0, &d1, &c1);
         sort_pair(&d2, &c2, &d3, &c3);
         sort_pair(&d0, &c0, &d2, &c2);
@@ -398,7 +471,6 @@ fn visit_node(
         push_node(top0, top1, sp, c2, d2 >= 0.0, spill);
         push_node(top0, top1, sp, c3, d3 >= 0.0, spill);
     }
-    return false;
 }
 
 // Compare-exchange: the larger distance first.

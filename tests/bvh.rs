@@ -5,7 +5,7 @@ mod common;
 
 use duality::bvh::{self, brute_force_closest, Ray};
 use duality::gpu::layout::{TestRay, MISS};
-use duality::render::{trace::trace_rays, SceneGpu};
+use duality::render::{trace::{trace_rays, trace_rays_with}, SceneGpu};
 use duality::scene::{mesh, Material, Triangle};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
@@ -91,6 +91,13 @@ fn gpu_traversal_matches_cpu_reference() {
         queries.push(TestRay { o: r.o.into(), t_max, d: r.d.into(), any_hit: 1 });
     }
     let gpu_hits = trace_rays(&gpu, &sg, &queries).unwrap();
+    // The tree is deep enough for while-while rounds; one visit at a time (what shallow trees
+    // get) must visit the same nodes in the same order: the same hits to the bit.
+    assert!(sg.wide_depth >= bvh::wide::WHILE_WHILE_DEPTH, "the tree should be traversed in rounds (depth {})", sg.wide_depth);
+    let one_at_a_time = trace_rays_with(&gpu, &sg, &queries, &[("WHILE_WHILE", 0.0)]).unwrap();
+    for (i, (a, b)) in gpu_hits.iter().zip(&one_at_a_time).enumerate() {
+        assert_eq!(bytemuck::bytes_of(a), bytemuck::bytes_of(b), "query {i}: rounds {a:?}, one visit at a time {b:?}");
+    }
     let (closest, any) = gpu_hits.split_at(rays.len());
     let mut hits = 0;
     let mut near_edge_mismatch = 0;

@@ -485,12 +485,13 @@ fn info(path: &Path) -> Result<()> {
     );
     let wide = bvh.wide();
     println!(
-        "gpu bvh     4-wide: {} nodes ({} KiB), depth {}, traversal stack {} of {}",
+        "gpu bvh     4-wide: {} nodes ({} KiB), depth {}, traversal stack {} of {}, {}",
         wide.nodes.len(),
         wide.nodes.len() * std::mem::size_of::<crate::bvh::wide::Bvh4Node>() / 1024,
         wide.depth,
         wide.stack_need,
         crate::bvh::wide::STACK_SIZE,
+        if wide.depth >= crate::bvh::wide::WHILE_WHILE_DEPTH { "while-while rounds" } else { "one visit at a time" },
     );
     match Gpu::new() {
         Ok(g) => {

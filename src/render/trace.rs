@@ -54,6 +54,12 @@ fn dispatch_probe(gpu: &Gpu, pipeline: &wgpu::ComputePipeline, groups: &[&wgpu::
 }
 
 pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<Hit>> {
+    trace_rays_with(gpu, scene, rays, &[])
+}
+
+/// `trace_rays` with some of the scene's override constants replaced (`force`), to test a code
+/// path the scene would not choose (e.g. `WHILE_WHILE` on a shallow tree).
+pub fn trace_rays_with(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay], force: &[(&str, f64)]) -> Result<Vec<Hit>> {
     let device = &gpu.device;
     let globals = Globals { tri_count: scene.tri_count, ..Default::default() };
     gpu.queue.write_buffer(&scene.globals, 0, bytemuck::bytes_of(&globals));
@@ -62,7 +68,13 @@ pub fn trace_rays(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay]) -> Result<Vec<H
     mods.extend(["math", "bvh", "traversal_count_none", "tests/trace_rays"]);
     let src = shader::compose(&mods);
     let io_layout = probe_layout(device, "test rays", &[true, false]);
-    let constants = shader::declared_overrides(&src, &scene.overrides());
+    let mut overrides = scene.overrides();
+    for (name, value) in &mut overrides {
+        if let Some((_, v)) = force.iter().find(|(n, _)| n == name) {
+            *value = *v;
+        }
+    }
+    let constants = shader::declared_overrides(&src, &overrides);
     let pipeline = probe_pipeline(gpu, "trace_rays", &src, &[Some(&scene.layout), Some(&io_layout)], &constants)?;
     let ray_buf = storage_buffer(device, "test rays", rays, wgpu::BufferUsages::empty());
     let hit_buf = storage_buffer(device, "test hits", &vec![Hit::default(); rays.len()], wgpu::BufferUsages::empty());
