@@ -31,7 +31,7 @@ pub const STACK_SIZE: u32 = 64;
 /// never needs more has its pipelines built without the spill code (`STACK_SPILL`).
 pub const STACK_REGS: u32 = 8;
 /// Trees at least this deep are traversed in while-while rounds (shaders/bvh.wgsl
-/// `WHILE_WHILE`): on the 14 scenes, depths 7–9 gained 5–17 % with them and depths 2–4 lost up
+/// `WHILE_WHILE`): on the 14 scenes, depths 7–9 gained 4–17 % with them and depths 2–4 lost up
 /// to 8 % (docs/performance.md, session 25).
 pub const WHILE_WHILE_DEPTH: u32 = 5;
 

@@ -69,6 +69,10 @@ pub fn trace_rays_with(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay], force: &[(
     let src = shader::compose(&mods);
     let io_layout = probe_layout(device, "test rays", &[true, false]);
     let mut overrides = scene.overrides();
+    // A name the scene does not set would be dropped silently and the test would check nothing.
+    for (name, _) in force {
+        anyhow::ensure!(overrides.iter().any(|(n, _)| n == name), "no override constant '{name}' to force");
+    }
     for (name, value) in &mut overrides {
         if let Some((_, v)) = force.iter().find(|(n, _)| n == name) {
             *value = *v;
