@@ -93,7 +93,7 @@ fn gpu_traversal_matches_cpu_reference() {
     let gpu_hits = trace_rays(&gpu, &sg, &queries).unwrap();
     // The tree is deep enough for while-while rounds; one visit at a time (what shallow trees
     // get) must visit the same nodes in the same order: the same hits to the bit.
-    assert!(sg.wide_depth >= bvh::wide::WHILE_WHILE_DEPTH, "the tree should be traversed in rounds (depth {})", sg.wide_depth);
+    assert!(bvh::wide::while_while(sg.wide_depth), "the tree should be traversed in rounds (depth {})", sg.wide_depth);
     let one_at_a_time = trace_rays_with(&gpu, &sg, &queries, &[("WHILE_WHILE", 0.0)]).unwrap();
     for (i, (a, b)) in gpu_hits.iter().zip(&one_at_a_time).enumerate() {
         assert_eq!(bytemuck::bytes_of(a), bytemuck::bytes_of(b), "query {i}: rounds {a:?}, one visit at a time {b:?}");

@@ -35,6 +35,16 @@ pub const STACK_REGS: u32 = 8;
 /// to 8 % (docs/performance.md, session 25).
 pub const WHILE_WHILE_DEPTH: u32 = 5;
 
+/// Whether a tree of this depth is traversed in while-while rounds (`WHILE_WHILE_DEPTH`).
+pub fn while_while(depth: u32) -> bool {
+    depth >= WHILE_WHILE_DEPTH
+}
+
+/// The traversal a tree of this depth gets, as `duality info` and `bench` name it.
+pub fn traversal_kind(depth: u32) -> &'static str {
+    if while_while(depth) { "while-while rounds" } else { "one visit at a time" }
+}
+
 /// Four child boxes, SoA by axis; child k is interior node `child[k]` when `count[k]` is 0, a leaf
 /// of triangles `child[k] ..+ count[k]` otherwise, or nothing when `count[k]` is `EMPTY_SLOT`.
 /// Shared with WGSL `Bvh4Node` (shaders/types.wgsl).

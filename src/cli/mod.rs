@@ -491,7 +491,7 @@ fn info(path: &Path) -> Result<()> {
         wide.depth,
         wide.stack_need,
         crate::bvh::wide::STACK_SIZE,
-        if wide.depth >= crate::bvh::wide::WHILE_WHILE_DEPTH { "while-while rounds" } else { "one visit at a time" },
+        crate::bvh::wide::traversal_kind(wide.depth),
     );
     match Gpu::new() {
         Ok(g) => {
@@ -565,12 +565,13 @@ fn bench(a: BenchArgs, integrator_given: bool) -> Result<()> {
         let c = counting.stats()?;
         if c.traversals > 0 {
             println!(
-                "traversal      {:.2} node visits, {:.2} triangle tests per ray ({} rays counted; 4-wide BVH, {} nodes, depth {})",
+                "traversal      {:.2} node visits, {:.2} triangle tests per ray ({} rays counted; 4-wide BVH, {} nodes, depth {}, {})",
                 c.node_visits as f64 / c.traversals as f64,
                 c.tri_tests as f64 / c.traversals as f64,
                 c.traversals,
                 counting.scene.wide_nodes,
-                counting.scene.wide_depth
+                counting.scene.wide_depth,
+                crate::bvh::wide::traversal_kind(counting.scene.wide_depth)
             );
         }
         drop(counting);

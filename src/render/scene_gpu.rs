@@ -551,7 +551,7 @@ impl SceneGpu {
             ("HAS_ENV_LIGHT", b(self.env_light != crate::gpu::layout::NO_LIGHT)),
             ("DATA_LAYER_SHIFT", self.data_layout.layer_shift as f64),
             ("STACK_SPILL", b(self.wide_stack > crate::bvh::wide::STACK_REGS)),
-            ("WHILE_WHILE", b(self.wide_depth >= crate::bvh::wide::WHILE_WHILE_DEPTH)),
+            ("WHILE_WHILE", b(crate::bvh::wide::while_while(self.wide_depth))),
         ]
     }
 }
