@@ -69,14 +69,10 @@ pub fn trace_rays_with(gpu: &Gpu, scene: &SceneGpu, rays: &[TestRay], force: &[(
     let src = shader::compose(&mods);
     let io_layout = probe_layout(device, "test rays", &[true, false]);
     let mut overrides = scene.overrides();
-    // A name the scene does not set would be dropped silently and the test would check nothing.
-    for (name, _) in force {
-        anyhow::ensure!(overrides.iter().any(|(n, _)| n == name), "no override constant '{name}' to force");
-    }
-    for (name, value) in &mut overrides {
-        if let Some((_, v)) = force.iter().find(|(n, _)| n == name) {
-            *value = *v;
-        }
+    for (name, v) in force {
+        // A name the scene does not set would be dropped silently and the test would check nothing.
+        let slot = overrides.iter_mut().find(|(n, _)| n == name).ok_or_else(|| anyhow::anyhow!("no override constant '{name}' to force"))?;
+        slot.1 = *v;
     }
     let constants = shader::declared_overrides(&src, &overrides);
     let pipeline = probe_pipeline(gpu, "trace_rays", &src, &[Some(&scene.layout), Some(&io_layout)], &constants)?;
