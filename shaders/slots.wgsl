@@ -1,4 +1,5 @@
-// A megakernel invocation's run of batch slots [x, y): MEGAKERNEL_PATHS of them, claimed from a
+// A megakernel invocation's run of batch slots, from x in steps of RUN_LANES below y:
+// MEGAKERNEL_PATHS of them, claimed from a
 // shared counter (persistent threads, Aila and Laine 2009) and clipped to the batch. lavapipe
 // hands each of its threads a fixed half of a dispatch's workgroups, so with fixed runs a
 // thread slowed by anything else on its core left the other idle at the dispatch's end (about
@@ -11,11 +12,17 @@
 // alone, so the image is the same bits (tests/megakernel.rs).
 fn claim_slots() -> vec2u {
     let start = atomicAdd(&counters[Q_SLOTS], MEGAKERNEL_PATHS);
-    return vec2u(start, min(start + MEGAKERNEL_PATHS, batch.batch_size));
+    // Runs interleaved by RUN_LANES: the runs r = 0 … RUN_LANES − 1 of a block of RUN_LANES ·
+    // MEGAKERNEL_PATHS slots take slots r, r + RUN_LANES, r + 2 RUN_LANES, …, so neighbouring
+    // invocations (a SIMD group claims its runs in lane order) trace neighbouring pixels'
+    // paths: coherent camera rays, and after them coherent shadow rays and specular bounces.
+    let r = start / MEGAKERNEL_PATHS;
+    let block = (r / RUN_LANES) * (RUN_LANES * MEGAKERNEL_PATHS);
+    return vec2u(block + r % RUN_LANES, min(block + RUN_LANES * MEGAKERNEL_PATHS, batch.batch_size));
 }
 
 // The next slot of the run ending at `end`; false past it.
 fn next_slot(p: ptr<function, u32>, end: u32) -> bool {
-    *p += 1u;
+    *p += RUN_LANES;
     return *p < end;
 }

@@ -272,6 +272,8 @@ const Q_SHADOW: u32 = 3u;      // shadow rays to trace this bounce
 const Q_SLOTS: u32 = 4u;       // the megakernels' next batch slot (slots.wgsl `claim_slots`)
 // Slots in one megakernel invocation's run (src/gpu/layout.rs MEGAKERNEL_PATHS).
 const MEGAKERNEL_PATHS: u32 = 32u;
+// Runs interleaved across this many neighbouring invocations (slots.wgsl `claim_slots`; src/gpu/layout.rs RUN_LANES).
+const RUN_LANES: u32 = 8u;
 const Q_COUNT: u32 = 5u;
 // Pixels of one light vertex cache group (src/render/wavefront.rs CACHE_GROUP; shade_camera).
 const CACHE_GROUP: u32 = 4096u;

@@ -64,6 +64,7 @@ fn shared_constants_match() {
     assert_eq!(value("CACHE_GROUP"), duality::render::CACHE_GROUP as u64);
     assert_eq!(1u64 << value("DATA_ROW_SHIFT"), duality::render::DATA_ROW as u64);
     assert_eq!(value("MEGAKERNEL_PATHS"), layout::MEGAKERNEL_PATHS as u64);
+    assert_eq!(value("RUN_LANES"), layout::RUN_LANES as u64);
     for (name, v) in [("Q_SLOTS", layout::Q_SLOTS), ("Q_COUNT", layout::Q_COUNT)] {
         assert_eq!(value(name), v as u64, "{name}");
     }

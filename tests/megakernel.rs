@@ -41,7 +41,16 @@ const PAIRED: Connections = Connections::Paired;
 
 #[test]
 fn path_and_light_tracing_megakernels_render_the_wavefronts_bits() {
-    let runs = [(Integrator::Pt, PAIRED, None), (Integrator::Pt, PAIRED, Some(333)), (Integrator::Lt, PAIRED, None), (Integrator::Lt, PAIRED, Some(333))];
+    // Batches of 333 and 40 paths end inside a block of interleaved runs (slots.wgsl
+    // `claim_slots`); 40 is less than one block.
+    let runs = [
+        (Integrator::Pt, PAIRED, None),
+        (Integrator::Pt, PAIRED, Some(333)),
+        (Integrator::Pt, PAIRED, Some(40)),
+        (Integrator::Lt, PAIRED, None),
+        (Integrator::Lt, PAIRED, Some(333)),
+        (Integrator::Lt, PAIRED, Some(40)),
+    ];
     for scene in [
         "scenes/cornell-box/cornell-box.gltf",
         "scenes/cornell-spheres/cornell-spheres.gltf",

@@ -309,6 +309,10 @@ pub const Q_SLOTS: usize = 4;
 /// Slots in one megakernel invocation's run (shaders/types.wgsl `MEGAKERNEL_PATHS`), claimed from
 /// the slot counter (shaders/slots.wgsl `claim_slots`).
 pub const MEGAKERNEL_PATHS: u32 = 32;
+/// Megakernel runs are interleaved across this many neighbouring invocations (shaders/types.wgsl
+/// `RUN_LANES`, slots.wgsl `claim_slots`): a CPU adapter's SIMD width, lavapipe's 8 lanes of 32
+/// bits in 256-bit vectors, so that one SIMD group traces neighbouring pixels.
+pub const RUN_LANES: u32 = 8;
 pub const S_COUNT: usize = 12;
 pub const S_TRAVERSALS: usize = 8;
 pub const S_NODE_VISITS: usize = 9;

@@ -635,8 +635,8 @@ impl Renderer {
             // The slot counter starts at 0 for each megakernel.
             enc.clear_buffer(&self.counters, (layout::Q_SLOTS * 4) as u64, Some(4));
             // Twice the runs a batch needs, so that either of a CPU adapter's threads can take
-            // them all (slots.wgsl `claim_slots`).
-            let invocations = 2 * size.div_ceil(layout::MEGAKERNEL_PATHS);
+            // them all: whole blocks of RUN_LANES interleaved runs (slots.wgsl `claim_slots`).
+            let invocations = 2 * layout::RUN_LANES * size.div_ceil(layout::RUN_LANES * layout::MEGAKERNEL_PATHS);
             self.stage(enc, pass.megakernel, 0, params_offset, Dispatch::Direct(invocations.div_ceil(WORKGROUP)));
             return;
         }
