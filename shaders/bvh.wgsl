@@ -191,24 +191,29 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
     var rays = sp;
     var visits = 0u;
     var tests = 0u;
-    loop {
-        if traversal_done(sp, pend) {
-            if !second {
+    // The exit test at the bottom: gallivm (lavapipe) runs a loop's body to its end under a mask
+    // after its last lane has left, so a test at the top cost a whole masked round per call
+    // (docs/performance.md, session 27). With nothing to trace the loop is not entered.
+    if sp > 0u || second {
+        loop {
+            if traversal_done(sp, pend) {
+                // Ray 0 is done (or absent): its hit is kept, ray 1 starts at the root.
+                closest = best;
+                best = Hit(t1, MISS, 0.0, 0.0);
+                r = r1;
+                inv_d = inv_d1;
+                any_hit = true;
+                second = false;
+                top0 = vec4u(0u);
+                top1 = vec4u(0u);
+                sp = 1u;
+                rays += 1u;
+            }
+            traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
+            if !second && traversal_done(sp, pend) {
                 break;
             }
-            // Ray 0 is done (or absent): its hit is kept, ray 1 starts at the root.
-            closest = best;
-            best = Hit(t1, MISS, 0.0, 0.0);
-            r = r1;
-            inv_d = inv_d1;
-            any_hit = true;
-            second = false;
-            top0 = vec4u(0u);
-            top1 = vec4u(0u);
-            sp = 1u;
-            rays += 1u;
         }
-        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
     }
     count_traversal(rays, visits, tests);
     if any_hit {
@@ -253,32 +258,35 @@ fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2
     var shadows = 0u;
     var visits = 0u;
     var tests = 0u;
-    loop {
-        if traversal_done(sp, pend) {
-            if !(ta > 0.0) {
+    // The exit test at the bottom (see trace_pair).
+    if sp > 0u || ta > 0.0 {
+        loop {
+            if traversal_done(sp, pend) {
+                // The ray just done keeps its result; the next shadow ray starts at the root.
+                if any_hit {
+                    first_occluded = best.tri != MISS;
+                } else {
+                    closest = best;
+                }
+                best = Hit(ta, MISS, 0.0, 0.0);
+                r = ra;
+                inv_d = inv_da;
+                any_hit = true;
+                ra = rb;
+                inv_da = inv_db;
+                ta = tb;
+                tb = 0.0;
+                top0 = vec4u(0u);
+                top1 = vec4u(0u);
+                sp = 1u;
+                rays += 1u;
+                shadows += 1u;
+            }
+            traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
+            if !(ta > 0.0) && traversal_done(sp, pend) {
                 break;
             }
-            // The ray just done keeps its result; the next shadow ray starts at the root.
-            if any_hit {
-                first_occluded = best.tri != MISS;
-            } else {
-                closest = best;
-            }
-            best = Hit(ta, MISS, 0.0, 0.0);
-            r = ra;
-            inv_d = inv_da;
-            any_hit = true;
-            ra = rb;
-            inv_da = inv_db;
-            ta = tb;
-            tb = 0.0;
-            top0 = vec4u(0u);
-            top1 = vec4u(0u);
-            sp = 1u;
-            rays += 1u;
-            shadows += 1u;
         }
-        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
     }
     count_traversal(rays, visits, tests);
     if shadows == 0u {

@@ -125,23 +125,39 @@ fn camera_vertex(path: ptr<function, SubpathState>, p: u32, hit: Hit) -> bool {
             if total > 0u {
                 let lambda = connection_density() * f32(total) / f32(g.y - g.x);
                 let n_c = u32(lambda) + select(0u, 1u, rng_next(&rng) < fract(lambda));
-                for (var c = 0u; c < n_c; c++) {
-                    let k = first + mul_hi(rng_next_u32(&rng), total);
-                    let lv = load_light_vertex(vertex_offsets[batch.batch_size + 1u + k]);
-                    if lv.length + (*path).length <= globals.max_depth {
-                        connect_vertices(*path, si, m, wo, lv, t, mp);
+                // The exit test at the bottom: gallivm (lavapipe) runs a loop's body to its end
+                // under a mask after the last lane has left, a whole connection and its trace.
+                if n_c > 0u {
+                    var c = 0u;
+                    loop {
+                        let k = first + mul_hi(rng_next_u32(&rng), total);
+                        let lv = load_light_vertex(vertex_offsets[batch.batch_size + 1u + k]);
+                        if lv.length + (*path).length <= globals.max_depth {
+                            connect_vertices(*path, si, m, wo, lv, t, mp);
+                        }
+                        c += 1u;
+                        if c >= n_c {
+                            break;
+                        }
                     }
                 }
             }
         } else {
             // The light subpath traced for this slot.
             let n_lv = vertex_count[p];
-            for (var j = 0u; j < n_lv; j++) {
-                let lv = load_light_vertex(p * globals.max_light_vertices + j);
-                if lv.length + (*path).length > globals.max_depth {
-                    break;
+            if n_lv > 0u {
+                var j = 0u;
+                loop {
+                    let lv = load_light_vertex(p * globals.max_light_vertices + j);
+                    if lv.length + (*path).length > globals.max_depth {
+                        break;
+                    }
+                    connect_vertices(*path, si, m, wo, lv, t, mp);
+                    j += 1u;
+                    if j >= n_lv {
+                        break;
+                    }
                 }
-                connect_vertices(*path, si, m, wo, lv, t, mp);
             }
         }
     }

@@ -46,30 +46,20 @@ fn difference_of_products(a: f32, b: f32, c: f32, d: f32) -> f32 {
     return fma(a, b, -cd) + err;
 }
 
-fn next_float_up(v: f32) -> f32 {
-    if v > F32_MAX {
-        return v;
-    }
-    var x = v;
-    if x == 0.0 {
-        x = 0.0; // -0 → +0
-    }
-    var b = bitcast<u32>(x);
-    if x >= 0.0 { b += 1u; } else { b -= 1u; }
-    return bitcast<f32>(b);
+// The next float above each component (pbrt-v4 NextFloatUp): +∞ stays, −0 counts as +0.
+fn next_float_up(v: vec3f) -> vec3f {
+    let x = select(v, vec3f(0.0), v == vec3f(0.0));
+    let b = bitcast<vec3u>(x);
+    let up = bitcast<vec3f>(select(b - 1u, b + 1u, x >= vec3f(0.0)));
+    return select(up, v, v > vec3f(F32_MAX));
 }
 
-fn next_float_down(v: f32) -> f32 {
-    if v < -F32_MAX {
-        return v;
-    }
-    var x = v;
-    if x == 0.0 {
-        x = -0.0;
-    }
-    var b = bitcast<u32>(x);
-    if x > 0.0 { b -= 1u; } else { b += 1u; }
-    return bitcast<f32>(b);
+// The next float below each component: −∞ stays, +0 counts as −0.
+fn next_float_down(v: vec3f) -> vec3f {
+    let x = select(v, vec3f(-0.0), v == vec3f(0.0));
+    let b = bitcast<vec3u>(x);
+    let down = bitcast<vec3f>(select(b + 1u, b - 1u, x > vec3f(0.0)));
+    return select(down, v, v < vec3f(-F32_MAX));
 }
 
 // pbrt-v4 OffsetRayOrigin: move p past its rounding error box along n, to the side of w, then
@@ -80,15 +70,10 @@ fn offset_ray_origin(p: vec3f, p_err: vec3f, n: vec3f, w: vec3f) -> vec3f {
     if dot(w, n) < 0.0 {
         offset = -offset;
     }
-    var po = p + offset;
-    for (var i = 0; i < 3; i++) {
-        if offset[i] > 0.0 {
-            po[i] = next_float_up(po[i]);
-        } else if offset[i] < 0.0 {
-            po[i] = next_float_down(po[i]);
-        }
-    }
-    return po;
+    // Per component by selects: a loop over the components would cost gallivm (lavapipe) a
+    // masked fourth pass and a per-lane vector index in each.
+    let po = p + offset;
+    return select(select(po, next_float_down(po), offset < vec3f(0.0)), next_float_up(po), offset > vec3f(0.0));
 }
 
 // Orthonormal basis around unit n (Duff et al. 2017).

@@ -81,31 +81,35 @@ fn material_at(m_in: Material, tri: u32, b1: f32, b2: f32) -> Material {
     // The textures in turn (base colour, metallic-roughness, transmission), one lookup a pass: a
     // loop runs as many passes as its busiest lane needs (one at least), where a lookup per
     // texture would run for every lane on a CPU adapter, textured or not.
+    // The exit test at the bottom: gallivm runs a loop's body to its end under a mask after the
+    // last lane has left, so a test at the top costs one more lookup (bvh.wgsl trace_pair).
     var todo = vec3u(m.base_tex, m.mr_tex, m.transmission_tex);
-    loop {
-        let k = select(select(2u, 1u, todo.y != NO_TEXTURE), 0u, todo.x != NO_TEXTURE);
-        let r = select(select(todo.z, todo.y, k == 1u), todo.x, k == 0u);
-        if r == NO_TEXTURE {
-            break;
-        }
-        let c = tex_lookup(r, tri, b1, b2);
-        if k == 0u {
-            m.base_color *= c.rgb;
-            todo.x = NO_TEXTURE;
-        } else if k == 1u {
-            m.metallic *= c.b;
-            // α = roughness²: scale roughness (√α) by the G channel.
-            let rough = sqrt(m.alpha) * c.g;
-            m.alpha = rough * rough;
-            todo.y = NO_TEXTURE;
-        } else {
-            // The glass weight W = t (1 − metallic) scales with R; the base's renormalised
-            // metallic m / (1 − W) follows (the host stored m / (1 − W₀)); bsdf.wgsl's mix.
-            let w0 = m.transmission;
-            let w = w0 * clamp(c.r, 0.0, 1.0);
-            m.metallic = select(1.0, min(m.metallic * (1.0 - w0) / (1.0 - w), 1.0), w < 1.0);
-            m.transmission = w;
-            todo.z = NO_TEXTURE;
+    if any(todo != vec3u(NO_TEXTURE)) {
+        loop {
+            let k = select(select(2u, 1u, todo.y != NO_TEXTURE), 0u, todo.x != NO_TEXTURE);
+            let r = select(select(todo.z, todo.y, k == 1u), todo.x, k == 0u);
+            let c = tex_lookup(r, tri, b1, b2);
+            if k == 0u {
+                m.base_color *= c.rgb;
+                todo.x = NO_TEXTURE;
+            } else if k == 1u {
+                m.metallic *= c.b;
+                // α = roughness²: scale roughness (√α) by the G channel.
+                let rough = sqrt(m.alpha) * c.g;
+                m.alpha = rough * rough;
+                todo.y = NO_TEXTURE;
+            } else {
+                // The glass weight W = t (1 − metallic) scales with R; the base's renormalised
+                // metallic m / (1 − W) follows (the host stored m / (1 − W₀)); bsdf.wgsl's mix.
+                let w0 = m.transmission;
+                let w = w0 * clamp(c.r, 0.0, 1.0);
+                m.metallic = select(1.0, min(m.metallic * (1.0 - w0) / (1.0 - w), 1.0), w < 1.0);
+                m.transmission = w;
+                todo.z = NO_TEXTURE;
+            }
+            if all(todo == vec3u(NO_TEXTURE)) {
+                break;
+            }
         }
     }
     return m;

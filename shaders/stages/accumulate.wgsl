@@ -12,26 +12,38 @@ fn accumulate(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocati
     record_largest_sample(largest, li);
 }
 
-// Adds pixel i's samples of every pass layer; returns the largest (max channel).
+// Adds pixel i's samples of every pass layer (i < per_pass: one at least); returns the largest
+// (max channel).
 fn accumulate_pixel(i: u32, per_pass: u32) -> f32 {
     var largest = 0.0;
+    var nonfinite = 0u;
     // Slot j = layer · per_pass + i: a loop variable that starts at the invocation's pixel, so
     // that lavapipe does not take batch.passes for a loop bound to inline (bvh.wgsl
-    // HAS_TRIANGLES).
-    for (var j = i; j < batch.passes * per_pass; j += per_pass) {
-        let path = paths[j];
-        let l = path.radiance;
-        let pixel = linear_pixel(path.pixel);
-        if !is_finite3(l) {
+    // HAS_TRIANGLES). The exit test at the bottom: gallivm runs a loop's body to its end under a
+    // mask after the last lane has left, one more pass of the film's loads and stores.
+    let end = batch.passes * per_pass;
+    var j = i;
+    loop {
+        let l = paths[j].radiance;
+        let pixel = linear_pixel(paths[j].pixel);
+        if is_finite3(l) {
+            largest = max(largest, max(l.x, max(l.y, l.z)));
+            var px = film[pixel];
+            px.sum += vec4f(l, 1.0);
+            px.sum_sq += vec4f(l * l, 1.0);
+            film[pixel] = px;
+        } else {
             // Never on the film; counted so tests can insist it never happens.
-            atomicAdd(&stats[S_NONFINITE], 1u);
-            continue;
+            nonfinite += 1u;
         }
-        largest = max(largest, max(l.x, max(l.y, l.z)));
-        var px = film[pixel];
-        px.sum += vec4f(l, 1.0);
-        px.sum_sq += vec4f(l * l, 1.0);
-        film[pixel] = px;
+        j += per_pass;
+        if j >= end {
+            break;
+        }
+    }
+    // One atomic site, after the loop: a CPU adapter runs each site as a loop over its lanes.
+    if nonfinite > 0u {
+        atomicAdd(&stats[S_NONFINITE], nonfinite);
     }
     return largest;
 }

@@ -11,7 +11,16 @@ fn index_light_vertices(@builtin(global_invocation_id) gid: vec3u) {
     }
     let first = n + 1u + vertex_offsets[i];
     let c = vertex_count[i];
-    for (var j = 0u; j < c; j++) {
-        vertex_offsets[first + j] = i * globals.max_light_vertices + j;
+    // The exit test at the bottom: gallivm runs a loop's body to its end under a mask after the
+    // last lane has left, a store's lane loop included (bvh.wgsl trace_pair).
+    if c > 0u {
+        var j = 0u;
+        loop {
+            vertex_offsets[first + j] = i * globals.max_light_vertices + j;
+            j += 1u;
+            if j >= c {
+                break;
+            }
+        }
     }
 }

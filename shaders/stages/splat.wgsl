@@ -24,23 +24,25 @@ fn splat(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_in
 
 // One pixel's fixed-point sum of one pass: the pass's value. A high word of 2³¹ or more is beyond
 // the range (splat.wgsl): counted in *overflow.
+// The channels one by one, not in a loop: gallivm (lavapipe) would run a fourth, masked pass.
 fn fixed_value(acc: u32, slot: u32, overflow: ptr<function, u32>) -> vec3f {
-    var v = vec3f(0.0);
-    for (var c = 0u; c < 3u; c++) {
-        let k = 6u * slot + 2u * c;
-        var lo: u32;
-        var hi: u32;
-        if acc == ACC_SPLAT {
-            lo = splat_sums[k];
-            hi = splat_sums[k + 1u];
-        } else {
-            lo = strategy_sums[k];
-            hi = strategy_sums[k + 1u];
-        }
-        *overflow += select(0u, 1u, hi >= 0x80000000u);
-        v[c] = f32(hi) * (TWO32 / globals.splat_scale) + f32(lo) / globals.splat_scale;
+    let k = 6u * slot;
+    return vec3f(fixed_channel(acc, k, overflow), fixed_channel(acc, k + 2u, overflow), fixed_channel(acc, k + 4u, overflow));
+}
+
+// One channel's value from its low word k and high word k + 1.
+fn fixed_channel(acc: u32, k: u32, overflow: ptr<function, u32>) -> f32 {
+    var lo: u32;
+    var hi: u32;
+    if acc == ACC_SPLAT {
+        lo = splat_sums[k];
+        hi = splat_sums[k + 1u];
+    } else {
+        lo = strategy_sums[k];
+        hi = strategy_sums[k + 1u];
     }
-    return v;
+    *overflow += select(0u, 1u, hi >= 0x80000000u);
+    return f32(hi) * (TWO32 / globals.splat_scale) + f32(lo) / globals.splat_scale;
 }
 
 // Turns pixel i's counters of every pass layer into samples; returns the largest (max channel).
@@ -52,15 +54,32 @@ fn splat_pixel(i: u32, n: u32) -> f32 {
     var px = film[i];
     // Slot l = layer · n + i, image entry e = k · n + i: loop variables that start at the
     // invocation's pixel, so that lavapipe does not take the uniform bounds for loop bounds to
-    // inline (bvh.wgsl HAS_TRIANGLES).
-    for (var l = i; l < batch.passes * n; l += n) {
+    // inline (bvh.wgsl HAS_TRIANGLES). The exit tests at the bottom, and the strategy images'
+    // loop compiled out without them: gallivm runs a loop's body to its end under a mask after
+    // the last lane has left (so at least once), its loads and stores included.
+    let end = batch.passes * n;
+    var l = i;
+    loop {
         let v = fixed_value(ACC_SPLAT, l, &overflow);
         largest = max(largest, max(v.x, max(v.y, v.z)));
         px = add_sample(px, v);
-        var k = 0u;
-        for (var e = i; e < images * n; e += n) {
-            strategy_film[e] = add_sample(strategy_film[e], fixed_value(ACC_STRATEGY, strategy_slot(k, l), &overflow));
-            k += 1u;
+        // i < images · n: images > 0 (i < n), tested with the pixel so that the branch is not
+        // on uniforms alone (tests/uniform_branches.rs).
+        if STRATEGY_IMAGES && i < images * n {
+            var k = 0u;
+            var e = i;
+            loop {
+                strategy_film[e] = add_sample(strategy_film[e], fixed_value(ACC_STRATEGY, strategy_slot(k, l), &overflow));
+                k += 1u;
+                e += n;
+                if e >= images * n {
+                    break;
+                }
+            }
+        }
+        l += n;
+        if l >= end {
+            break;
         }
     }
     film[i] = px;
