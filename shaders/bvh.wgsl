@@ -474,10 +474,30 @@ fn push_pending(
         sort_pair(&d0, &c0, &d2, &c2);
         sort_pair(&d1, &c1, &d3, &c3);
         sort_pair(&d1, &c1, &d2, &c2);
-        push_node(top0, top1, sp, c0, d0 >= 0.0, spill);
-        push_node(top0, top1, sp, c1, d1 >= 0.0, spill);
-        push_node(top0, top1, sp, c2, d2 >= 0.0, spill);
-        push_node(top0, top1, sp, c3, d3 >= 0.0, spill);
+        // The valid children come first (distances ≥ 0 sort before −1). The j-th push moves the
+        // register part's bottom entry, top1[3 − j], to slot sp + j − STACK_REGS once the
+        // registers are full: all spills in one store site in a loop, run as often as its
+        // busiest lane spills (once at least), where a site per push cost a CPU adapter four
+        // lane loops per visit.
+        if STACK_SPILL {
+            let k = select(0u, 1u, d0 >= 0.0) + select(0u, 1u, d1 >= 0.0) + select(0u, 1u, d2 >= 0.0) + select(0u, 1u, d3 >= 0.0);
+            var j = select(STACK_REGS - *sp, 0u, *sp >= STACK_REGS);
+            if j < k {
+                let base = spill + *sp - STACK_REGS;
+                let bottom = *top1;
+                loop {
+                    stack_spill[base + j] = select(select(bottom.w, bottom.z, j == 1u), select(bottom.y, bottom.x, j == 3u), j >= 2u);
+                    j += 1u;
+                    if j >= k {
+                        break;
+                    }
+                }
+            }
+        }
+        push_node(top0, top1, sp, c0, d0 >= 0.0);
+        push_node(top0, top1, sp, c1, d1 >= 0.0);
+        push_node(top0, top1, sp, c2, d2 >= 0.0);
+        push_node(top0, top1, sp, c3, d3 >= 0.0);
     }
 }
 
@@ -492,11 +512,8 @@ fn sort_pair(da: ptr<function, f32>, ca: ptr<function, u32>, db: ptr<function, f
     *cb = select(*cb, c, swap);
 }
 
-// Pushes node x when `valid`: the register part shifts down, its bottom entry spills.
-fn push_node(top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, x: u32, valid: bool, spill: u32) {
-    if STACK_SPILL && valid && *sp >= STACK_REGS {
-        stack_spill[spill + *sp - STACK_REGS] = (*top1).w;
-    }
+// Pushes node x when `valid`: the register part shifts down (its bottom entry spilled before).
+fn push_node(top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, x: u32, valid: bool) {
     *top1 = select(*top1, vec4u((*top0).w, (*top1).xyz), valid);
     *top0 = select(*top0, vec4u(x, (*top0).xyz), valid);
     *sp += select(0u, 1u, valid);
