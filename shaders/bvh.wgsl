@@ -3,16 +3,19 @@
 
 const STACK_SIZE: u32 = 64u; // src/bvh/wide.rs STACK_SIZE
 // The top STACK_REGS entries of the traversal stack live in registers (two vec4u, shifted on
-// push and pop), the rest in workgroup memory: a function-scope array would be zero-initialised
-// on every call (WGSL semantics), which costs more than the traversal of a small scene on
-// lavapipe, while workgroup memory is not (zero_initialize_workgroup_memory = false) and is only
-// touched by deep traversals.
+// push and pop), the rest in a private array, only touched by deep traversals. A function-scope
+// array would be zero-initialised on every call (WGSL semantics), which costs more than the
+// traversal of a small scene on lavapipe; a private one is initialised once per invocation (a
+// megakernel invocation traces a run of paths). lavapipe indexes a private array with unrolled
+// per-lane loads and stores, where each workgroup-memory access was a loop over the SIMD lanes
+// (−6 to −7 % instructions on the deep trees, docs/performance.md session 28); a GPU keeps it
+// in its cached local memory, Aila and Laine's (2009) traversal stack.
 const STACK_REGS: u32 = 8u; // src/bvh/wide.rs STACK_REGS
 // Whether this scene's tree can need more than STACK_REGS entries (the host knows its
 // `stack_need`): without, the spill code is compiled out, which a CPU adapter would otherwise
 // run under a mask on every push and pop.
 override STACK_SPILL: bool = true;
-var<workgroup> stack_spill: array<u32, WORKGROUP * (STACK_SIZE - STACK_REGS)>;
+var<private> stack_spill: array<u32, STACK_SIZE - STACK_REGS>;
 // A slot's count when it holds nothing, as load_node decodes it (src/bvh/wide.rs GPU_EMPTY).
 const EMPTY_SLOT: u32 = 15u;
 
@@ -135,7 +138,7 @@ override HAS_TRIANGLES: bool = true;
 // by 1 + 2γ(3) as in pbrt-v4, so rounding never culls a box that is hit); leaf children are
 // intersected at once, interior ones pushed far to near. The stack bound is checked on the host
 // (`WideBvh::stack_need` ≤ STACK_SIZE).
-fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
+fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool) -> Hit {
     var best = Hit(t_max_in, MISS, 0.0, 0.0);
     if !HAS_TRIANGLES {
         return best;
@@ -145,13 +148,12 @@ fn trace(o: vec3f, d: vec3f, t_max_in: f32, any_hit: bool, lane: u32) -> Hit {
     // Stack: top0.x is the top; sp entries in all, those past STACK_REGS spilled below.
     var top0 = vec4u(0u);
     var top1 = vec4u(0u);
-    let spill = lane * (STACK_SIZE - STACK_REGS);
     var sp = 1u;
     var pend = no_pending();
     var visits = 0u;
     var tests = 0u;
     loop {
-        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
+        traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, &visits, &tests);
         if traversal_done(sp, pend) {
             break;
         }
@@ -171,7 +173,7 @@ struct HitPair {
 // A SIMD group (a CPU adapter's lanes, a GPU's warp) runs a loop until its last invocation is
 // done: in one loop an invocation whose first ray ended early starts its second while the
 // others finish, instead of idling through two loops of max-over-lanes passes each.
-fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane: u32) -> HitPair {
+fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32) -> HitPair {
     var closest = Hit(t0, MISS, 0.0, 0.0);
     if !HAS_TRIANGLES {
         return HitPair(closest, false);
@@ -185,7 +187,6 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
     var second = t1 > 0.0;
     var top0 = vec4u(0u);
     var top1 = vec4u(0u);
-    let spill = lane * (STACK_SIZE - STACK_REGS);
     var sp = select(0u, 1u, t0 > 0.0);
     var pend = no_pending();
     var rays = sp;
@@ -209,7 +210,7 @@ fn trace_pair(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, lane
                 sp = 1u;
                 rays += 1u;
             }
-            traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
+            traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, &visits, &tests);
             if !second && traversal_done(sp, pend) {
                 break;
             }
@@ -231,7 +232,7 @@ struct HitTriple {
 
 // `trace_pair` with two shadow rays: ray 0 for its closest hit in (0, t0), then rays 1 and 2 for
 // any hit in (0, t1) and (0, t2), one after the other in one loop; a ray with t ≤ 0 is not traced.
-fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2: vec3f, d2: vec3f, t2: f32, lane: u32) -> HitTriple {
+fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2: vec3f, d2: vec3f, t2: f32) -> HitTriple {
     var closest = Hit(t0, MISS, 0.0, 0.0);
     if !HAS_TRIANGLES {
         return HitTriple(closest, false, false);
@@ -251,7 +252,6 @@ fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2
     var first_occluded = false;
     var top0 = vec4u(0u);
     var top1 = vec4u(0u);
-    let spill = lane * (STACK_SIZE - STACK_REGS);
     var sp = select(0u, 1u, t0 > 0.0);
     var pend = no_pending();
     var rays = sp;
@@ -282,7 +282,7 @@ fn trace_triple(o0: vec3f, d0: vec3f, t0: f32, o1: vec3f, d1: vec3f, t1: f32, o2
                 rays += 1u;
                 shadows += 1u;
             }
-            traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, spill, &visits, &tests);
+            traverse_round(r, inv_d, any_hit, &best, &top0, &top1, &sp, &pend, &visits, &tests);
             if !(ta > 0.0) && traversal_done(sp, pend) {
                 break;
             }
@@ -337,22 +337,22 @@ fn traversal_done(sp: u32, pend: Pending) -> bool {
 fn traverse_round(
     r: RayPre, inv_d: vec3f, any_hit: bool, best: ptr<function, Hit>,
     top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, pend: ptr<function, Pending>,
-    spill: u32, visits: ptr<function, u32>, tests: ptr<function, u32>,
+    visits: ptr<function, u32>, tests: ptr<function, u32>,
 ) {
     if WHILE_WHILE {
         loop {
-            push_pending(pend, (*best).t, top0, top1, sp, spill);
+            push_pending(pend, (*best).t, top0, top1, sp);
             if *sp == 0u {
                 break;
             }
-            visit_boxes(r, inv_d, (*best).t, pend, top0, top1, sp, spill, visits);
+            visit_boxes(r, inv_d, (*best).t, pend, top0, top1, sp, visits);
             if (*pend).run.w > 0u {
                 break;
             }
         }
     } else {
         // One visit, its triangles, then its interior children (never called when done).
-        visit_boxes(r, inv_d, (*best).t, pend, top0, top1, sp, spill, visits);
+        visit_boxes(r, inv_d, (*best).t, pend, top0, top1, sp, visits);
     }
     if test_leaves(r, any_hit, best, *pend, tests) {
         *sp = 0u;
@@ -360,7 +360,7 @@ fn traverse_round(
     }
     (*pend).run = vec4u(0u);
     if !WHILE_WHILE {
-        push_pending(pend, (*best).t, top0, top1, sp, spill);
+        push_pending(pend, (*best).t, top0, top1, sp);
     }
 }
 
@@ -369,8 +369,7 @@ fn traverse_round(
 // the hit interior children go to *pend.
 fn visit_boxes(
     r: RayPre, inv_d: vec3f, best_t: f32, pend: ptr<function, Pending>,
-    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, spill: u32,
-    visits: ptr<function, u32>,
+    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, visits: ptr<function, u32>,
 ) {
     if COUNT_TRAVERSAL {
         *visits += 1u;
@@ -379,7 +378,7 @@ fn visit_boxes(
     let n = load_node((*top0).x);
     var refill = 0u;
     if STACK_SPILL && *sp > STACK_REGS {
-        refill = stack_spill[spill + *sp - STACK_REGS - 1u];
+        refill = stack_spill[*sp - STACK_REGS - 1u];
     }
     *top0 = vec4u((*top0).yzw, (*top1).x);
     *top1 = vec4u((*top1).yzw, refill);
@@ -460,7 +459,7 @@ fn test_leaves(r: RayPre, any_hit: bool, best: ptr<function, Hit>, pend: Pending
 // network (no per-invocation indexing), pushed farthest first so the nearest is popped next.
 fn push_pending(
     pend: ptr<function, Pending>, best_t: f32,
-    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>, spill: u32,
+    top0: ptr<function, vec4u>, top1: ptr<function, vec4u>, sp: ptr<function, u32>,
 ) {
     let dist = select(vec4f(-1.0), (*pend).inner, (*pend).inner <= vec4f(best_t));
     (*pend).inner = vec4f(-1.0);
@@ -478,12 +477,12 @@ fn push_pending(
         // register part's bottom entry, top1[3 − j], to slot sp + j − STACK_REGS once the
         // registers are full: all spills in one store site in a loop, run as often as its
         // busiest lane spills (once at least), where a site per push cost a CPU adapter four
-        // lane loops per visit.
+        // masked per-lane stores per visit.
         if STACK_SPILL {
             let k = select(0u, 1u, d0 >= 0.0) + select(0u, 1u, d1 >= 0.0) + select(0u, 1u, d2 >= 0.0) + select(0u, 1u, d3 >= 0.0);
             var j = select(STACK_REGS - *sp, 0u, *sp >= STACK_REGS);
             if j < k {
-                let base = spill + *sp - STACK_REGS;
+                let base = *sp - STACK_REGS;
                 let bottom = *top1;
                 loop {
                     stack_spill[base + j] = select(select(bottom.w, bottom.z, j == 1u), select(bottom.y, bottom.x, j == 3u), j >= 2u);

@@ -1,9 +1,7 @@
 // The megakernels trace each connection themselves and splat it (at once, or with the next
 // extension ray: `wait` below); the wavefront queues it for `connect`, which does the same.
 override INLINE_CONNECTIONS: bool = false;
-// The megakernel's local_invocation_index (the traversal stack's lane) and the connection rays
-// it has traced.
-var<private> inline_lane: u32;
+// The connection rays a megakernel invocation has traced.
 var<private> inline_connections: u32;
 
 // Where a megakernel's connection is traced (push_connection's `wait`): at once, or with the
@@ -40,7 +38,7 @@ fn push_connection(r: ConnectionRay, wait: u32) {
         }
         if INLINE_CONNECTIONS {
             inline_connections += 1u;
-            splat_connection(r, trace(r.origin, r.dir, CONNECTION_T_MAX, true, inline_lane).tri != MISS);
+            splat_connection(r, trace(r.origin, r.dir, CONNECTION_T_MAX, true).tri != MISS);
             return;
         }
         let k = atomicAdd(&counters[Q_SHADOW_NEXT], 1u);

@@ -1,7 +1,6 @@
 // The light and camera megakernels' loop (BDPT, VCM, PPM; light tracing): `camera` is a
 // constant at each entry point, so each pipeline keeps only its own branch.
-fn trace_subpaths(camera: bool, lane: u32) {
-    inline_lane = lane;
+fn trace_subpaths(camera: bool) {
     let run = claim_slots();
     var p = run.x;
     var rays = 0u;
@@ -11,7 +10,7 @@ fn trace_subpaths(camera: bool, lane: u32) {
         // waiting (no extension ray then).
         var live = true;
         loop {
-            let hit = trace_extension(path.origin, path.dir, select(0.0, F32_MAX, live), lane);
+            let hit = trace_extension(path.origin, path.dir, select(0.0, F32_MAX, live));
             if !live {
                 break;
             }
@@ -39,17 +38,17 @@ fn trace_subpaths(camera: bool, lane: u32) {
 // lane's rays costs less than a loop per ray (`trace_pair`). What waits: a light vertex's camera
 // connection (t = 1), a camera vertex's light sample (s = 1), and light tracing's light point
 // connection of a subpath just started; so BDPT's and VCM's subpaths need one shadow ray.
-fn trace_extension(o: vec3f, d: vec3f, t_max: f32, lane: u32) -> Hit {
+fn trace_extension(o: vec3f, d: vec3f, t_max: f32) -> Hit {
     let tv = vertex_connection_t;
     let tl = light_point_connection_t;
     vertex_connection_t = 0.0;
     light_point_connection_t = 0.0;
     var h: HitTriple;
     if BDPT {
-        let pair = trace_pair(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv, lane);
+        let pair = trace_pair(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv);
         h = HitTriple(pair.hit, pair.occluded, false);
     } else {
-        h = trace_triple(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv, light_point_connection.origin, light_point_connection.dir, tl, lane);
+        h = trace_triple(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv, light_point_connection.origin, light_point_connection.dir, tl);
     }
     if tv > 0.0 {
         inline_connections += 1u;

@@ -5,7 +5,7 @@
 // distance along the ray; a miss gives zeros. One invocation per pixel adds the batch's passes
 // in order: no atomics, deterministic.
 @compute @workgroup_size(WORKGROUP)
-fn aov(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lane: u32) {
+fn aov(@builtin(global_invocation_id) gid: vec3u) {
     let pixel = gid.x;
     let n = pixel_count();
     if pixel >= n {
@@ -18,7 +18,7 @@ fn aov(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_inde
     for (var l = pixel; l < batch.passes * n; l += n) {
         var rng = 0u;
         let ray = camera_sample(l, &rng);
-        let hit = trace(ray.o, ray.d, F32_MAX, false, lane);
+        let hit = trace(ray.o, ray.d, F32_MAX, false);
         if hit.tri == MISS {
             continue;
         }

@@ -9,7 +9,7 @@
 // with the next extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so
 // is the image, bit for bit (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
-fn megakernel(@builtin(local_invocation_index) lane: u32) {
+fn megakernel() {
     let run = claim_slots();
     var p = run.x;
     var rays = 0u;
@@ -26,7 +26,7 @@ fn megakernel(@builtin(local_invocation_index) lane: u32) {
         var done_radiance = vec3f(0.0);
         var live = true;
         loop {
-            let pair = trace_pair(path.origin, path.dir, select(0.0, F32_MAX, live), shadow.origin, shadow.dir, shadow.t_max, lane);
+            let pair = trace_pair(path.origin, path.dir, select(0.0, F32_MAX, live), shadow.origin, shadow.dir, shadow.t_max);
             if shadow.t_max > 0.0 {
                 shadow_traced += 1u;
                 if !pair.occluded {

@@ -6,6 +6,6 @@
 // (INLINE_CONNECTIONS). Same arithmetic as the wavefront (camera_path.wgsl), so the same bits
 // (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
-fn megakernel_camera(@builtin(local_invocation_index) lane: u32) {
-    trace_subpaths(true, lane);
+fn megakernel_camera() {
+    trace_subpaths(true);
 }

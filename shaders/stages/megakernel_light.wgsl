@@ -6,6 +6,6 @@
 // (light_path.wgsl); the splats are integer sums, so the image is the same bits
 // (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
-fn megakernel_light(@builtin(local_invocation_index) lane: u32) {
-    trace_subpaths(false, lane);
+fn megakernel_light() {
+    trace_subpaths(false);
 }

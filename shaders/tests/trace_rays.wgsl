@@ -10,11 +10,11 @@ struct TestRay {
 @group(1) @binding(1) var<storage, read_write> test_hits: array<Hit>;
 
 @compute @workgroup_size(WORKGROUP)
-fn trace_rays(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lane: u32) {
+fn trace_rays(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
     if i >= arrayLength(&test_rays) {
         return;
     }
     let r = test_rays[i];
-    test_hits[i] = trace(r.o, r.d, r.t_max, r.any_hit != 0u, lane);
+    test_hits[i] = trace(r.o, r.d, r.t_max, r.any_hit != 0u);
 }
