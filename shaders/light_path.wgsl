@@ -11,7 +11,11 @@ fn start_light_path(i: u32) -> SubpathState {
     let slot = batch.batch_start + i;
     // A stream of its own, independent of the camera subpath of the same pixel and sample.
     var rng = rng_init(linear_pixel(slot), linear_sample(slot), globals.seed ^ 0x9e3779b9u);
-    vertex_count[i] = 0u;
+    if BDPT {
+        // Only BDPT's camera subpaths read the light vertices (a store is a lane loop on a CPU
+        // adapter, run at every megakernel iteration under a mask).
+        vertex_count[i] = 0u;
+    }
     let u_sel = rng_next(&rng);
     let u_pos = rng_next2(&rng);
     let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));

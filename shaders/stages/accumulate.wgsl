@@ -25,7 +25,9 @@ fn accumulate_pixel(i: u32, per_pass: u32) -> f32 {
     var j = i;
     loop {
         let l = paths[j].radiance;
-        let pixel = linear_pixel(paths[j].pixel);
+        // Slot j's pixel (start_path: pixel = batch_start + j), computed rather than loaded: a CPU
+        // adapter's storage load is a loop over its lanes, and the megakernel's store another.
+        let pixel = linear_pixel(batch.batch_start + j);
         if is_finite3(l) {
             largest = max(largest, max(l.x, max(l.y, l.z)));
             var px = film[pixel];

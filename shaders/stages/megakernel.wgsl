@@ -2,10 +2,10 @@
 // shadow of the wavefront in one loop per invocation, the path in registers (Laine, Karras and
 // Aila 2013 call this the megakernel). On lavapipe every storage-buffer access is a loop over
 // the SIMD lanes with a bounds check per word, and the wavefront moves about 70 words of path,
-// hit and shadow-ray state per bounce through storage; here a finished path stores 4 words for
-// `accumulate`. Each invocation traces a run of batch slots claimed from a shared counter
-// (slots.wgsl `claim_slots`), starting the next as soon as one ends (path regeneration, Novák
-// et al. 2010), so the lanes of a SIMD group stay busy. Each shadow ray is traced in one loop
+// hit and shadow-ray state per bounce through storage; here a finished path stores its radiance
+// (3 words) for `accumulate`. Each invocation traces a run of batch slots claimed from a shared
+// counter (slots.wgsl `claim_slots`), starting the next as soon as one ends (path regeneration,
+// Novák et al. 2010), so the lanes of a SIMD group stay busy. Each shadow ray is traced in one loop
 // with the next extension ray (`trace_pair`). The arithmetic is the wavefront's (path.wgsl), so
 // is the image, bit for bit (tests/megakernel.rs).
 @compute @workgroup_size(WORKGROUP)
@@ -22,7 +22,6 @@ fn megakernel() {
         var shadow = no_shadow_ray();
         var done = false;
         var done_p = 0u;
-        var done_pixel = 0u;
         var done_radiance = vec3f(0.0);
         var live = true;
         loop {
@@ -38,8 +37,7 @@ fn megakernel() {
                 }
             }
             if done {
-                // What accumulate reads.
-                paths[done_p].pixel = done_pixel;
+                // What accumulate reads (the pixel follows from the slot).
                 paths[done_p].radiance = done_radiance;
                 done = false;
             }
@@ -51,7 +49,6 @@ fn megakernel() {
             if !shade_path(&path, p, pair.hit, &shadow) {
                 done = true;
                 done_p = p;
-                done_pixel = path.pixel;
                 done_radiance = path.radiance;
                 if next_slot(&p, run.y) {
                     path = start_path(p);
