@@ -24,34 +24,42 @@ fn acc_add(acc: u32, i: u32, v: u32) -> u32 {
     return atomicAdd(&strategy_accum[i], v);
 }
 
-// key: the dither's hash key of this pixel channel (splat_rgb). Returns 1 where the value is
-// beyond the range (nothing added), for splat_rgb to count.
-fn fixed_add(acc: u32, base: u32, key: u32, v: f32) -> u32 {
+// One channel's value v ≥ 0 as fixed-point words: x the low word, y the high one, z = 1 where v is
+// beyond the range (nothing added then); all 0 for v ≤ 0 (or NaN). key: the dither's hash key of
+// this pixel channel (splat_rgb).
+fn fixed_words(key: u32, v: f32) -> vec3u {
     if !(v > 0.0) {
-        return 0u;
+        return vec3u(0u);
     }
     let x = v * globals.splat_scale;
     if !(x < 0.5 * TWO32 * TWO32) {
-        return 1u;
+        return vec3u(0u, 0u, 1u);
     }
     let hi = floor(x / TWO32);
     let u = f32(pcg_hash(bitcast<u32>(x) ^ pcg_hash(key)) >> 8u) * (1.0 / 16777216.0);
     let f = x - hi * TWO32;
     // Above 2^24 units f is an integer already (and f + u could round up).
     let lo = u32(min(select(f, floor(f + u), f < 16777216.0), TWO32 - 1.0));
-    let old = acc_add(acc, base, lo);
-    var h = u32(hi);
-    if old + lo < old {
-        h += 1u; // carry
+    return vec3u(lo, u32(hi), 0u);
+}
+
+// Adds low word w.x to counter k; returns the high word to add to k + 1: w.y, plus the carry.
+fn fixed_add_low(acc: u32, k: u32, w: vec3u) -> u32 {
+    var h = w.y;
+    if w.x > 0u {
+        let old = acc_add(acc, k, w.x);
+        if old + w.x < old {
+            h += 1u; // carry
+        }
     }
-    if h > 0u {
-        acc_add(acc, base + 1u, h);
-    }
-    return 0u;
+    return h;
 }
 
 // A non-finite contribution and overflowing channels are counted by one atomic at the end: a
-// CPU adapter runs every atomic site as a loop over its lanes, taken or not.
+// CPU adapter runs every atomic site as a loop over its lanes, taken or not. For the same reason
+// the three high words, rarely any but 0 (a carry, or a value of 2³² units or more), are added
+// at one site in a loop run as often as the busiest lane has high words (once at least), not at
+// a site per channel. Integer adds in any order give the same sums.
 fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
     var counter = S_NONFINITE;
     var n = 1u;
@@ -60,10 +68,24 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
         // batch size decides: the same contribution rounds alike in any batch. One integer
         // division per splat, not per channel (a CPU adapter divides lane by lane).
         let key = (slot % (globals.width * globals.height)) * 6u + acc * 0x9e3779b9u;
+        let base = 6u * slot;
+        let wx = fixed_words(key, c.x);
+        let wy = fixed_words(key + 2u, c.y);
+        let wz = fixed_words(key + 4u, c.z);
         counter = S_OVERFLOW;
-        n = fixed_add(acc, 6u * slot, key, c.x);
-        n += fixed_add(acc, 6u * slot + 2u, key + 2u, c.y);
-        n += fixed_add(acc, 6u * slot + 4u, key + 4u, c.z);
+        n = wx.z + wy.z + wz.z;
+        var h = vec3u(fixed_add_low(acc, base, wx), fixed_add_low(acc, base + 2u, wy), fixed_add_low(acc, base + 4u, wz));
+        if any(h > vec3u(0u)) {
+            loop {
+                // The first channel k with a high word left, added to counter base + 2k + 1.
+                let k = select(select(2u, 1u, h.y > 0u), 0u, h.x > 0u);
+                acc_add(acc, base + 2u * k + 1u, select(select(h.z, h.y, k == 1u), h.x, k == 0u));
+                h = select(h, vec3u(0u), vec3u(k) == vec3u(0u, 1u, 2u));
+                if !any(h > vec3u(0u)) {
+                    break;
+                }
+            }
+        }
     }
     if n > 0u {
         atomicAdd(&stats[counter], n);
