@@ -264,6 +264,11 @@ struct FilmPixel {
     sum_sq: vec4f,
 }
 
+// Whether the film also sums each pixel's squared samples (sum_sq, for its sample variance:
+// RenderSettings::variance). Without, sum_sq stays 0 and accumulate and splat load and store half
+// the film's words: each access is a loop over the SIMD lanes on a CPU adapter.
+override FILM_VARIANCE: bool = true;
+
 // Queue counters (atomic<u32> in shaders).
 const Q_RAYS: u32 = 0u;        // rays to intersect and shade this bounce
 const Q_RAYS_NEXT: u32 = 1u;   // continuation rays pushed by shade

@@ -30,10 +30,10 @@ fn accumulate_pixel(i: u32, per_pass: u32) -> f32 {
         let pixel = linear_pixel(batch.batch_start + j);
         if is_finite3(l) {
             largest = max(largest, max(l.x, max(l.y, l.z)));
-            var px = film[pixel];
-            px.sum += vec4f(l, 1.0);
-            px.sum_sq += vec4f(l * l, 1.0);
-            film[pixel] = px;
+            film[pixel].sum += vec4f(l, 1.0);
+            if FILM_VARIANCE {
+                film[pixel].sum_sq += vec4f(l * l, 1.0);
+            }
         } else {
             // Never on the film; counted so tests can insist it never happens.
             nonfinite += 1u;

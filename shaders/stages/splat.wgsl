@@ -45,13 +45,48 @@ fn fixed_channel(acc: u32, k: u32, overflow: ptr<function, u32>) -> f32 {
     return f32(hi) * (TWO32 / globals.splat_scale) + f32(lo) / globals.splat_scale;
 }
 
+// The image's film or the strategy images' (a constant at each call).
+const FILM: u32 = 0u;
+const STRATEGY_FILM: u32 = 1u;
+
+// Film pixel i, its squared sums only where kept (FILM_VARIANCE; 0 otherwise).
+fn load_film(which: u32, i: u32) -> FilmPixel {
+    var px = FilmPixel(vec4f(0.0), vec4f(0.0));
+    if which == FILM {
+        px.sum = film[i].sum;
+        if FILM_VARIANCE {
+            px.sum_sq = film[i].sum_sq;
+        }
+    } else {
+        px.sum = strategy_film[i].sum;
+        if FILM_VARIANCE {
+            px.sum_sq = strategy_film[i].sum_sq;
+        }
+    }
+    return px;
+}
+
+fn store_film(which: u32, i: u32, px: FilmPixel) {
+    if which == FILM {
+        film[i].sum = px.sum;
+        if FILM_VARIANCE {
+            film[i].sum_sq = px.sum_sq;
+        }
+    } else {
+        strategy_film[i].sum = px.sum;
+        if FILM_VARIANCE {
+            strategy_film[i].sum_sq = px.sum_sq;
+        }
+    }
+}
+
 // Turns pixel i's counters of every pass layer into samples; returns the largest (max channel).
 // Overflows are counted at one atomic site (a CPU adapter loops over its lanes at each).
 fn splat_pixel(i: u32, n: u32) -> f32 {
     var largest = 0.0;
     var overflow = 0u;
     let images = 2u * strategy_image_total();
-    var px = film[i];
+    var px = load_film(FILM, i);
     // Slot l = layer · n + i, image entry e = k · n + i: loop variables that start at the
     // invocation's pixel, so that lavapipe does not take the uniform bounds for loop bounds to
     // inline (bvh.wgsl HAS_TRIANGLES). The exit tests at the bottom, and the strategy images'
@@ -69,7 +104,7 @@ fn splat_pixel(i: u32, n: u32) -> f32 {
             var k = 0u;
             var e = i;
             loop {
-                strategy_film[e] = add_sample(strategy_film[e], fixed_value(ACC_STRATEGY, strategy_slot(k, l), &overflow));
+                store_film(STRATEGY_FILM, e, add_sample(load_film(STRATEGY_FILM, e), fixed_value(ACC_STRATEGY, strategy_slot(k, l), &overflow)));
                 k += 1u;
                 e += n;
                 if e >= images * n {
@@ -82,7 +117,7 @@ fn splat_pixel(i: u32, n: u32) -> f32 {
             break;
         }
     }
-    film[i] = px;
+    store_film(FILM, i, px);
     if overflow > 0u {
         atomicAdd(&stats[S_OVERFLOW], overflow);
     }

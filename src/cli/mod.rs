@@ -142,6 +142,8 @@ impl SettingsArgs {
             general_pipelines: false,
             strategy_depth: None,
             count_traversal: false,
+            // Nothing the command line writes reads the squared sums (shares merge by their means).
+            variance: false,
             sample_offset: 0,
             aovs: false,
             radius: self.radius,

@@ -199,6 +199,10 @@ pub struct RenderSettings {
     pub radius_alpha: f32,
     /// Build the stages with traversal counters (node visits, triangle tests: `Stats`).
     pub count_traversal: bool,
+    /// Also sum each pixel's squared samples (`Film::sum_sq`, for `Film::sample_variance`);
+    /// without, `sum_sq` stays 0 and the film stages move half the words (shaders/types.wgsl
+    /// `FILM_VARIANCE`).
+    pub variance: bool,
     /// Rows per layer of the scene's data textures (`--data-layer-rows`, a power of two); `None`:
     /// the device's largest. Smaller layers split even small tables across layers (for tests).
     pub data_layer_rows: Option<u32>,
@@ -263,6 +267,7 @@ impl Default for RenderSettings {
             sample_offset: 0,
             aovs: false,
             count_traversal: false,
+            variance: true,
             data_layer_rows: None,
             radius: None,
             radius_alpha: 0.75,

@@ -408,6 +408,7 @@ impl Renderer {
         overrides.push(("LIGHT_VERTEX_CACHE", if cache { 1.0 } else { 0.0 }));
         overrides.push(("STRATEGY_IMAGES", if strategy_images > 0 { 1.0 } else { 0.0 }));
         overrides.push(("COUNT_TRAVERSAL", if settings.count_traversal { 1.0 } else { 0.0 }));
+        overrides.push(("FILM_VARIANCE", if settings.variance { 1.0 } else { 0.0 }));
         let feature_modules = scene.feature_modules();
         let stage = |name: &'static str, layout: &wgpu::PipelineLayout, control: bool| -> Result<wgpu::ComputePipeline> {
             let mut mods = stage_modules(bidirectional, integrator.merges(), control, &feature_modules);

@@ -1,0 +1,32 @@
+//! `RenderSettings::variance`: without it the film stages (accumulate, splat) leave the squared
+//! sums at 0 and skip their loads and stores (shaders/types.wgsl `FILM_VARIANCE`); the sums, and
+//! so the image, must be bitwise those of a render that keeps them, for every integrator, for a
+//! batch of several passes and for batches that split a pass.
+
+mod common;
+
+use duality::render::{Integrator, RenderSettings};
+
+fn bits(v: &[glam::Vec3]) -> Vec<u32> {
+    v.iter().flat_map(|p| p.to_array()).map(f32::to_bits).collect()
+}
+
+#[test]
+fn the_squared_sums_change_nothing_else() {
+    let gpu = common::gpu();
+    let scene = common::cornell_box();
+    for integrator in [Integrator::Pt, Integrator::Lt, Integrator::Bdpt] {
+        for batch_size in [None, Some(40 * 32 / 2 + 7)] {
+            let s = RenderSettings { width: 40, height: 32, integrator, max_depth: 6, seed: 5, batch_size, strategy_depth: Some(1), ..Default::default() };
+            let (with, ws) = common::render(&gpu, &scene, RenderSettings { variance: true, ..s.clone() }, 3);
+            let (without, ns) = common::render(&gpu, &scene, RenderSettings { variance: false, ..s }, 3);
+            let what = format!("{integrator}, batch {batch_size:?}");
+            common::assert_finite(&with, &ws);
+            common::assert_finite(&without, &ns);
+            assert!(with.sum_sq.iter().any(|q| q.max_element() > 0.0), "{what}: no squared sums kept");
+            assert!(bits(&with.sum) == bits(&without.sum), "{what}: the sums differ without the squared sums");
+            assert!(without.sum_sq.iter().all(|q| *q == glam::Vec3::ZERO), "{what}: squared sums written without variance");
+            assert_eq!(ws.max_sample.to_bits(), ns.max_sample.to_bits(), "{what}: the largest sample differs");
+        }
+    }
+}
