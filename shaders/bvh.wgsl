@@ -8,8 +8,8 @@ const STACK_SIZE: u32 = 64u; // src/bvh/wide.rs STACK_SIZE
 // traversal of a small scene on lavapipe; a private one is initialised once per invocation (a
 // megakernel invocation traces a run of paths). lavapipe indexes a private array with unrolled
 // per-lane loads and stores, where each workgroup-memory access was a loop over the SIMD lanes
-// (−6 to −7 % instructions on the deep trees, docs/performance.md session 28); a GPU keeps it
-// in its cached local memory, Aila and Laine's (2009) traversal stack.
+// (−5 to −8 % instructions on the deep trees, docs/performance.md session 28); a GPU keeps it
+// in its cached local memory, where Aila and Laine (2009) kept their traversal stacks.
 const STACK_REGS: u32 = 8u; // src/bvh/wide.rs STACK_REGS
 // Whether this scene's tree can need more than STACK_REGS entries (the host knows its
 // `stack_need`): without, the spill code is compiled out, which a CPU adapter would otherwise
