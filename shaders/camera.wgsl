@@ -61,17 +61,22 @@ fn raster_to_pixel(r: vec2f) -> u32 {
 // pinhole for a zero aperture), and the raster position of the ray lens → x, found through its
 // focus-plane point (pbrt-v4 PerspectiveCamera::SampleWi). With the lens area cancelling
 // between We = 1 / (A_pixel · A_lens · cos⁴θ) and the lens pdf, a connection carries
-// β f |cos_x| / (A_pixel cos³θ r²) for a thin lens as for a pinhole.
+// β f |cos_x| / (A_pixel cos³θ r²) for a thin lens as for a pinhole. Both t = 1 connections
+// (light_path.wgsl) also need the unit direction x → lens and r²; ok is false when x is not
+// seen or lies on the lens point itself (r² = 0).
 struct CameraConnection {
     lens: vec3f,
     raster: vec2f,
     cos_theta: f32,
+    // Unit direction from x to the lens point (0 when r2 = 0), and the squared distance.
+    w: vec3f,
+    r2: f32,
     ok: bool,
 }
 
 fn camera_connect(x: vec3f, u_lens: vec2f) -> CameraConnection {
     let h = camera_project(normalize(x - globals.cam_pos));
-    var c = CameraConnection(globals.cam_pos, h.raster, h.cos_theta, h.ok);
+    var c = CameraConnection(globals.cam_pos, h.raster, h.cos_theta, vec3f(0.0), 0.0, h.ok);
     if THIN_LENS {
         let l = globals.lens_radius * sample_concentric_disk(u_lens);
         let lens = globals.cam_pos + l.x * globals.cam_right + l.y * globals.cam_up;
@@ -88,6 +93,11 @@ fn camera_connect(x: vec3f, u_lens: vec2f) -> CameraConnection {
         c.cos_theta = select(c.cos_theta, cw, thin);
         c.ok = select(c.ok, ht.ok && cw > 0.0, thin);
     }
+    let to_cam = c.lens - x;
+    c.r2 = dot(to_cam, to_cam);
+    let seen = c.r2 > 0.0;
+    c.w = select(vec3f(0.0), to_cam / sqrt(select(1.0, c.r2, seen)), seen);
+    c.ok = c.ok && seen;
     return c;
 }
 

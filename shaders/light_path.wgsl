@@ -50,16 +50,9 @@ fn start_light_path(i: u32) -> SubpathState {
 // s = 1, t = 1: Le(y → camera) · G · We / (pmf · pdf_pos), as a splat (weight 1: light tracing).
 fn connect_light_point(e: EmissionSample, slot: u32, u_lens: vec2f) {
     let ch = camera_connect(e.p, u_lens);
-    if !ch.ok {
-        return;
-    }
-    let to_cam = ch.lens - e.p;
-    let r2 = dot(to_cam, to_cam);
-    if !(r2 > 0.0) {
-        return;
-    }
-    let w_cam = to_cam / sqrt(r2);
-    if !light_face_emits(e, w_cam) {
+    let w_cam = ch.w;
+    let r2 = ch.r2;
+    if !ch.ok || !light_face_emits(e, w_cam) {
         return;
     }
     let cos_l = abs(dot(e.n, w_cam));
@@ -160,12 +153,8 @@ fn connect_to_camera(path: SubpathState, si: Interaction, m: Material, wo: vec3f
     if !ch.ok {
         return;
     }
-    let to_cam = ch.lens - si.p;
-    let r2 = dot(to_cam, to_cam);
-    if !(r2 > 0.0) {
-        return;
-    }
-    let w_cam = to_cam / sqrt(r2);
+    let w_cam = ch.w;
+    let r2 = ch.r2;
     let e = bsdf_evaluate(m, wo, w_cam, si.ng, si.ns, true);
     let f = e.f;
     if !(max3(f) > 0.0) {

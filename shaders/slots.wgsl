@@ -1,6 +1,6 @@
 // A megakernel invocation's run of batch slots, from x in steps of RUN_LANES below y:
-// MEGAKERNEL_PATHS of them, claimed from a
-// shared counter (persistent threads, Aila and Laine 2009) and clipped to the batch. lavapipe
+// MEGAKERNEL_PATHS of them, claimed from a shared counter (persistent threads, Aila and Laine
+// 2009) and clipped to the batch. lavapipe
 // hands each of its threads a fixed half of a dispatch's workgroups, so with fixed runs a
 // thread slowed by anything else on its core left the other idle at the dispatch's end (about
 // a tenth of the PT megakernel's time on 2 cores, docs/performance.md session 12). Twice the

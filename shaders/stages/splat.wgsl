@@ -85,7 +85,8 @@ fn store_film(which: u32, i: u32, px: FilmPixel) {
 fn splat_pixel(i: u32, n: u32) -> f32 {
     var largest = 0.0;
     var overflow = 0u;
-    let images = 2u * strategy_image_total();
+    // Strategy-image entries per pass layer: 2 · strategy_image_total() images of n pixels.
+    let entries = 2u * strategy_image_total() * n;
     var px = load_film(FILM, i);
     // Slot l = layer · n + i, image entry e = k · n + i: loop variables that start at the
     // invocation's pixel, so that lavapipe does not take the uniform bounds for loop bounds to
@@ -98,16 +99,16 @@ fn splat_pixel(i: u32, n: u32) -> f32 {
         let v = fixed_value(ACC_SPLAT, l, &overflow);
         largest = max(largest, max(v.x, max(v.y, v.z)));
         px = add_sample(px, v);
-        // i < images · n: images > 0 (i < n), tested with the pixel so that the branch is not
-        // on uniforms alone (tests/uniform_branches.rs).
-        if STRATEGY_IMAGES && i < images * n {
+        // i < entries: some strategy image (i < n), tested with the pixel so that the branch is
+        // not on uniforms alone (tests/uniform_branches.rs).
+        if STRATEGY_IMAGES && i < entries {
             var k = 0u;
             var e = i;
             loop {
                 store_film(STRATEGY_FILM, e, add_sample(load_film(STRATEGY_FILM, e), fixed_value(ACC_STRATEGY, strategy_slot(k, l), &overflow)));
                 k += 1u;
                 e += n;
-                if e >= images * n {
+                if e >= entries {
                     break;
                 }
             }
