@@ -463,7 +463,11 @@ fn push_pending(
 ) {
     let dist = select(vec4f(-1.0), (*pend).inner, (*pend).inner <= vec4f(best_t));
     (*pend).inner = vec4f(-1.0);
-    if any(dist >= vec4f(0.0)) {
+    // Skips the sorting network when nothing is pushed, on a GPU. lavapipe runs the block
+    // either way, and there the test only adds masked stores of the stack registers: left out
+    // on trees without spill code (−1.2 to −1.9 % instructions, docs/performance.md session
+    // 29); kept with it (dropped, +0.3 % on glass-sphere).
+    if !STACK_SPILL || any(dist >= vec4f(0.0)) {
         var d0 = dist.x; var c0 = (*pend).child.x;
         var d1 = dist.y; var c1 = (*pend).child.y;
         var d2 = dist.z; var c2 = (*pend).child.z;
