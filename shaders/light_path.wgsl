@@ -17,14 +17,27 @@ fn start_light_path(i: u32) -> SubpathState {
         vertex_count[i] = 0u;
     }
     let u_sel = rng_next(&rng);
-    let u_pos = rng_next2(&rng);
-    let u_dir = vec3f(rng_next(&rng), rng_next2(&rng));
-    let e = sample_le(u_sel, u_pos, u_dir);
+    // The pair that aims the first ray (sample_le's u_lead) is stratified over each cache
+    // group's pixels (blocks of CACHE_GROUP: a camera vertex draws among one group's subpaths)
+    // along a Morton curve, shifted at random per block and pass: unbiased, and neighbouring
+    // pixels, which neighbouring lanes trace (slots.wgsl RUN_LANES), start in neighbouring
+    // directions, so their traversals visit the same nodes. JIT instructions of light tracing
+    // −13 to −28 % on the point, directional, environment and small area light scenes
+    // (docs/performance.md, session 31).
+    let pixel = linear_pixel(slot);
+    let block = pixel / CACHE_GROUP;
+    let n = min(CACHE_GROUP, pixel_count() - block * CACHE_GROUP);
+    var shift_rng = rng_init(block, linear_sample(slot), globals.seed ^ 0x2545f491u);
+    let u_run = rng_next(&rng);
+    let u_lead = stratified_2d(pixel - block * CACHE_GROUP, n, u_run, rng_next2(&rng), rng_next2(&shift_rng));
+    let u = vec4f(rng_next2(&rng), rng_next2(&rng));
+    let e = sample_le(u_sel, u_lead, u);
     var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0, 0.0);
     if !e.ok {
         return path;
     }
-    if !BDPT && !e.is_delta && !e.is_infinite {
+    // Only an area light's point can be seen by the camera: without area lights the code goes.
+    if !BDPT && HAS_AREA_LIGHTS && !e.is_delta && !e.is_infinite {
         var u_lens = vec2f(0.5);
         if THIN_LENS {
             u_lens = rng_next2(&rng);

@@ -180,17 +180,20 @@ struct EmissionSample {
     ok: bool,
 }
 
-fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
-    let u_dir = u_dir3.yz;
+// u_lead is the pair that decides where a light subpath's first ray goes, stratified across
+// neighbouring subpaths by the caller (start_light_path): the direction of point, spot and area
+// lights, the point on the disk of directional lights and the environment (whose direction,
+// through its alias table, takes u.xyz); an area light's point takes u.xy.
+fn sample_le(u_sel: f32, u_lead: vec2f, u: vec4f) -> EmissionSample {
     var e = EmissionSample(vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), vec3f(0.0), 0.0, 0.0, 0.0, false, false, false, false);
     if !HAS_LIGHTS {
         return e;
     }
     let light = load_light(sample_alias(u_sel, globals.light_count));
     if HAS_POINT_LIGHTS && light.kind == LIGHT_SPOT {
-        let c = 1.0 - u_dir.x * (1.0 - light.cos_outer);
+        let c = 1.0 - u_lead.x * (1.0 - light.cos_outer);
         let r = sqrt(max(0.0, 1.0 - c * c));
-        let phi = 2.0 * PI * u_dir.y;
+        let phi = 2.0 * PI * u_lead.y;
         e.p = light.position;
         e.dir = normalize(basis(light.direction) * vec3f(r * cos(phi), r * sin(phi), c));
         e.le = light.emission * spot_falloff(light, e.dir);
@@ -202,9 +205,9 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         return e;
     }
     if HAS_POINT_LIGHTS && light.kind == LIGHT_POINT {
-        let z = 1.0 - 2.0 * u_dir.x;
+        let z = 1.0 - 2.0 * u_lead.x;
         let r = sqrt(max(0.0, 1.0 - z * z));
-        let phi = 2.0 * PI * u_dir.y;
+        let phi = 2.0 * PI * u_lead.y;
         e.p = light.position;
         e.dir = vec3f(r * cos(phi), r * sin(phi), z);
         e.le = light.emission;
@@ -219,14 +222,14 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         // A direction w from the map, then a point on the disk of the bounding sphere's radius
         // perpendicular to it, outside the sphere; the light travels along −w (SmallVCM's
         // BackgroundLight::Emit).
-        let es = env_sample(u_dir3);
+        let es = env_sample(u.xyz);
         if !(es.w > 0.0) {
             return e;
         }
         let w = es.xyz;
         let r = light.radius;
         let frame = basis(w);
-        let d = r * sample_concentric_disk(u_pos);
+        let d = r * sample_concentric_disk(u_lead);
         e.p = light.position + w * r + frame[0] * d.x + frame[1] * d.y;
         e.dir = -w;
         e.le = env_le(w);
@@ -242,7 +245,7 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         // sphere (pbrt-v4 DirectionalLight::SampleLe).
         let r = light.radius;
         let frame = basis(light.direction);
-        let d = r * sample_concentric_disk(u_pos);
+        let d = r * sample_concentric_disk(u_lead);
         e.p = light.position - light.direction * r + frame[0] * d.x + frame[1] * d.y;
         e.dir = light.direction;
         e.le = light.emission;
@@ -255,12 +258,12 @@ fn sample_le(u_sel: f32, u_pos: vec2f, u_dir3: vec3f) -> EmissionSample {
         return e;
     }
     if HAS_AREA_LIGHTS && light.kind == LIGHT_AREA {
-        let ap = sample_area_point(light.tri, u_pos);
+        let ap = sample_area_point(light.tri, u.xy);
         let b = ap.b;
         e.p = ap.p;
         e.p_err = ap.p_err;
         var n = ap.n;
-        var ud = u_dir;
+        var ud = u_lead;
         var face_pdf = 1.0;
         e.double_sided = light.double_sided != 0u;
         if e.double_sided {

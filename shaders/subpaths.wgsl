@@ -44,7 +44,8 @@ fn trace_extension(o: vec3f, d: vec3f, t_max: f32) -> Hit {
     vertex_connection_t = 0.0;
     light_point_connection_t = 0.0;
     var h: HitTriple;
-    if BDPT {
+    // Light tracing's light points wait only where area lights are (start_light_path).
+    if BDPT || !HAS_AREA_LIGHTS {
         let pair = trace_pair(o, d, t_max, vertex_connection.origin, vertex_connection.dir, tv);
         h = HitTriple(pair.hit, pair.occluded, false);
     } else {
@@ -54,7 +55,7 @@ fn trace_extension(o: vec3f, d: vec3f, t_max: f32) -> Hit {
         inline_connections += 1u;
         splat_connection(vertex_connection, h.occluded1);
     }
-    if tl > 0.0 {
+    if !BDPT && HAS_AREA_LIGHTS && tl > 0.0 {
         inline_connections += 1u;
         splat_connection(light_point_connection, h.occluded2);
     }

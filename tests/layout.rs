@@ -7,7 +7,7 @@ use duality::gpu::{layout::shared_layouts, shader};
 #[test]
 fn rust_structs_match_naga_layout() {
     let src = shader::compose(&[
-        "types", "bindings_scene", "normals_none", "environment_none", "textures", "alpha_none", "math", "bvh", "traversal_count_none", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe", "lights", "tests/light_probe", "display",
+        "types", "bindings_scene", "normals_none", "environment_none", "textures", "alpha_none", "math", "bvh", "traversal_count_none", "tests/trace_rays", "sampling", "microfacet", "bsdf", "tests/bsdf_probe", "lights", "tests/light_probe", "tests/sampling_probe", "display",
     ]);
     let module = naga::front::wgsl::parse_str(&src).expect("WGSL parses");
     let mut layouter = naga::proc::Layouter::default();

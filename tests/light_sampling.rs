@@ -6,8 +6,8 @@ mod common;
 
 use common::chi2::{self, bin_of, PHI_BINS, THETA_BINS};
 use duality::bvh::triangle;
-use duality::gpu::layout::{LightQuery, LIGHT_AREA, LIGHT_POINT};
-use duality::render::{trace::light_queries, SceneGpu};
+use duality::gpu::layout::{LightQuery, StratifiedQuery, LIGHT_AREA, LIGHT_POINT};
+use duality::render::{trace::{light_queries, stratified_queries}, SceneGpu};
 use duality::scene::{mesh, Material, PointLight};
 use glam::Vec3;
 use rand::{Rng, SeedableRng};
@@ -121,5 +121,63 @@ fn environment_sampling_matches_pdf() {
     if pv < ALPHA {
         let file = chi2::dump("environment", &observed, &expected);
         panic!("environment sampling: χ² = {x2:.1} on {n} cells, p = {pv:.2e} (histograms: {file})");
+    }
+}
+
+/// Z-order index of cell (x, y): x in the even bits, y in the odd ones (sampling.wgsl `morton2_axis`).
+fn morton2(x: u32, y: u32) -> u32 {
+    (0..16).map(|b| (((x >> b) & 1) << (2 * b)) | (((y >> b) & 1) << (2 * b + 1))).sum()
+}
+
+/// The light subpaths' stratified pairs (sampling.wgsl `stratified_2d`, start_light_path). Where a
+/// sample's cell is read back, u and the jitters stay below 0.999: in f32, (l + u) / n · 2²⁰
+/// and (cell + j) / 1024 may round up to the next cell for u or j within 2⁻¹² of 1 (in the
+/// renderer too: a point moved by a cell, which the random shift keeps from biasing anything).
+#[test]
+fn stratified_pairs_are_stratified_and_uniform() {
+    let gpu = common::gpu();
+    let mut rng = Pcg64::seed_from_u64(31);
+    let j = |rng: &mut Pcg64| [rng.random::<f32>() * 0.999, rng.random::<f32>() * 0.999];
+    // A full cache group, unshifted: a jittered 64×64 grid, sample l in the l-th cell in Z-order.
+    let n = 4096;
+    let q: Vec<StratifiedQuery> = (0..n).map(|l| StratifiedQuery { l, n, u: rng.random::<f32>() * 0.999, j: j(&mut rng), ..Default::default() }).collect();
+    let s = stratified_queries(&gpu, &q).unwrap();
+    let mut seen = vec![false; n as usize];
+    for (q, p) in q.iter().zip(&s) {
+        assert!(p.iter().all(|&x| (0.0..1.0).contains(&x)), "sample {} of {n}: {p:?} outside [0,1)²", q.l);
+        let (cx, cy) = ((p[0] * 64.0) as u32, (p[1] * 64.0) as u32);
+        assert_eq!(morton2(cx, cy), q.l, "sample {}: {p:?} in the wrong cell", q.l);
+        assert!(!std::mem::replace(&mut seen[q.l as usize], true));
+    }
+    // Groups of any size (the image's last one), unshifted: sample l's cell of the 1024² lies in
+    // run l of the 2²⁰ cells' n runs of equal length (to within f32's rounding: one cell at
+    // most), offset j inside it.
+    for n in [1u32, 3, 1000, 4095] {
+        let q: Vec<StratifiedQuery> =
+            (0..4 * n).map(|k| StratifiedQuery { l: k % n, n, u: rng.random::<f32>() * 0.999, j: j(&mut rng), ..Default::default() }).collect();
+        for (q, p) in q.iter().zip(&stratified_queries(&gpu, &q).unwrap()) {
+            let (fx, fy) = (p[0] * 1024.0, p[1] * 1024.0);
+            let m = morton2(fx as u32, fy as u32) as u64;
+            let (lo, hi) = ((q.l as u64) << 20, ((q.l as u64 + 1) << 20) - 1);
+            assert!((lo / n as u64).saturating_sub(1) <= m && m <= hi / n as u64 + 1, "sample {} of {n}: cell {m} outside its run", q.l);
+            assert!((fx.fract() - q.j[0]).abs() < 1e-3 && (fy.fract() - q.j[1]).abs() < 1e-3, "sample {} of {n}: jitter lost", q.l);
+        }
+    }
+    // Shifted at random (per block and pass in the renderer), any one sample is uniform on
+    // [0,1)²: χ² over 16×16 bins, 2¹⁸ draws, p > 10⁻⁴.
+    let (bins, draws) = (16usize, 1usize << 18);
+    for l in [0u32, 7, 4095] {
+        let q: Vec<StratifiedQuery> = (0..draws)
+            .map(|_| StratifiedQuery { l, n: 4096, u: rng.random(), j: [rng.random(), rng.random()], shift: [rng.random(), rng.random()], ..Default::default() })
+            .collect();
+        let mut count = vec![0f64; bins * bins];
+        for p in stratified_queries(&gpu, &q).unwrap() {
+            assert!(p.iter().all(|&x| (0.0..1.0).contains(&x)), "shifted sample {l}: {p:?} outside [0,1)²");
+            count[(p[1] * bins as f32) as usize * bins + (p[0] * bins as f32) as usize] += 1.0;
+        }
+        let e = draws as f64 / (bins * bins) as f64;
+        let x2: f64 = count.iter().map(|c| (c - e) * (c - e) / e).sum();
+        let p = chi2::chi2_sf(x2, (bins * bins - 1) as f64);
+        assert!(p > 1e-4, "shifted sample {l}: χ² = {x2:.1}, p = {p:.2e}");
     }
 }

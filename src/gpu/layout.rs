@@ -262,6 +262,19 @@ pub struct BsdfResult {
     pub pdf_eval: f32,
 }
 
+/// A query of the stratified-pair test kernel (shaders/tests/sampling_probe.wgsl): sample l of
+/// n, its place u in its run, jitter j and shift.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct StratifiedQuery {
+    pub l: u32,
+    pub n: u32,
+    pub u: f32,
+    pub pad: u32,
+    pub j: [f32; 2],
+    pub shift: [f32; 2],
+}
+
 /// Light-sampling test-kernel query and result (shaders/tests/light_probe.wgsl).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -370,6 +383,7 @@ pub fn shared_layouts() -> Vec<LayoutEntry> {
         layout_of!(BsdfResult, "BsdfResult", [wi, pdf, weight, flags, f, pdf_eval]),
         layout_of!(LightQuery, "LightQuery", [p, mode, u, u_sel, dir, pad]),
         layout_of!(LightResult, "LightResult", [dir, pdf, li, delta]),
+        layout_of!(StratifiedQuery, "StratifiedQuery", [l, n, u, pad, j, shift]),
         layout_of!(DisplayParams, "DisplayParams", [width, height, offset, scale]),
     ]
 }

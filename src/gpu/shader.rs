@@ -76,6 +76,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "tests/trace_rays",
     "tests/bsdf_probe",
     "tests/light_probe",
+    "tests/sampling_probe",
     "tests/splat_probe",
 ];
 

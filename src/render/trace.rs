@@ -2,7 +2,7 @@
 //! (shaders/tests/trace_rays.wgsl: a test entry point over the library function).
 
 use super::scene_gpu::{bind_all, storage_buffer, SceneGpu};
-use crate::gpu::layout::{self, BsdfQuery, BsdfResult, Globals, Hit, LightQuery, LightResult, TestRay, WORKGROUP};
+use crate::gpu::layout::{self, BsdfQuery, BsdfResult, Globals, Hit, LightQuery, LightResult, StratifiedQuery, TestRay, WORKGROUP};
 use crate::gpu::{readback, shader, Gpu};
 use anyhow::Result;
 
@@ -102,6 +102,22 @@ pub fn bsdf_queries(gpu: &Gpu, material: &layout::Material, queries: &[BsdfQuery
         out.extend(readback::read::<BsdfResult>(device, &gpu.queue, &r, chunk.len())?);
     }
     Ok(out)
+}
+
+/// Runs the light subpaths' stratified pairs (shaders/sampling.wgsl `stratified_2d`) at many
+/// queries, in one dispatch.
+pub fn stratified_queries(gpu: &Gpu, queries: &[StratifiedQuery]) -> Result<Vec<[f32; 2]>> {
+    let device = &gpu.device;
+    let src = shader::compose(&["types", "math", "sampling", "tests/sampling_probe"]);
+    let layout = probe_layout(device, "sampling probe", &[true, false]);
+    let pipeline = probe_pipeline(gpu, "sampling_probe", &src, &[Some(&layout)], &[])?;
+    let groups = (queries.len() as u32).div_ceil(WORKGROUP);
+    anyhow::ensure!(groups <= gpu.limits.max_compute_workgroups_per_dimension, "{} queries exceed one dispatch", queries.len());
+    let q = storage_buffer(device, "stratified queries", queries, wgpu::BufferUsages::empty());
+    let r = storage_buffer(device, "stratified samples", &vec![[0f32; 2]; queries.len()], wgpu::BufferUsages::empty());
+    let group = bind_all(device, "sampling probe", &layout, &[&q, &r]);
+    dispatch_probe(gpu, &pipeline, &[&group], queries.len() as u32);
+    readback::read(device, &gpu.queue, &r, queries.len())
 }
 
 /// Runs light-sampling queries against a GPU scene (its lights, alias table and environment),
