@@ -16,7 +16,7 @@ fn start_light_path(i: u32) -> SubpathState {
         // adapter, run at every megakernel iteration under a mask).
         vertex_count[i] = 0u;
     }
-    let u_sel = rng_next(&rng);
+    var u_sel = rng_next(&rng);
     // The pair that aims the first ray (sample_le's u_lead) is stratified over each cache
     // group's pixels (blocks of CACHE_GROUP: a camera vertex draws among one group's subpaths)
     // along a Morton curve, shifted at random per block and pass: unbiased, and neighbouring
@@ -27,9 +27,25 @@ fn start_light_path(i: u32) -> SubpathState {
     let pixel = linear_pixel(slot);
     let block = pixel / CACHE_GROUP;
     let n = min(CACHE_GROUP, pixel_count() - block * CACHE_GROUP);
+    let l = pixel - block * CACHE_GROUP;
     var shift_rng = rng_init(block, linear_sample(slot), globals.seed ^ 0x2545f491u);
     let u_run = rng_next(&rng);
-    let u_lead = stratified_2d(pixel - block * CACHE_GROUP, n, u_run, rng_next2(&rng), rng_next2(&shift_rng));
+    let j = rng_next2(&rng);
+    let shift = rng_next2(&shift_rng);
+    var u_lead: vec2f;
+    if STRATIFY_SELECTION {
+        // Many lights (veach-mis: 2112 triangles): the selection is stratified instead, in 1D
+        // over the group and shifted, so that neighbouring lanes start on neighbouring table
+        // entries (a mesh's triangles lie in a row: nearby origins), the pair independent. Both
+        // stratified along one curve would tie each triangle to a few directions: per pass the
+        // emission comes in clumps (the image mean's spread 1.4× on veach-mis). Light tracing's
+        // JIT instructions −6.1 % there (docs/performance.md, session 32); with one or two
+        // lights the direction's strata pay more.
+        u_sel = fract((f32(l) + u_sel) / f32(n) + rng_next(&shift_rng));
+        u_lead = j;
+    } else {
+        u_lead = stratified_2d(l, n, u_run, j, shift);
+    }
     let u = vec4f(rng_next2(&rng), rng_next2(&rng));
     let e = sample_le(u_sel, u_lead, u);
     var path = SubpathState(vec3f(0.0), slot, vec3f(0.0, 0.0, 1.0), 1u, vec3f(0.0), 0.0, 0.0, rng, 0u, 0.0, 0.0);

@@ -9,6 +9,9 @@ override HAS_DIRECTIONAL_LIGHTS: bool = true;
 // facts as override constants, not branches on uniforms (bvh.wgsl HAS_TRIANGLES says why).
 override HAS_LIGHTS: bool = true;
 override HAS_ENV_LIGHT: bool = true;
+// More than STRATIFY_SELECTION_LIGHTS (src/render/scene_gpu.rs) lights: a light subpath's
+// selection is stratified, not its first direction (light_path.wgsl start_light_path).
+override STRATIFY_SELECTION: bool = false;
 
 // Walker–Vose alias table: O(1) choice of light i with probability pmf_i.
 fn sample_alias(u: f32, n: u32) -> u32 {

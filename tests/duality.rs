@@ -78,6 +78,20 @@ fn spot_light_pt_lt_bdpt_agree() {
     check(scene, "spot-box", [512, 512, 256]);
 }
 
+/// Many lights: Veach's four spheres, 2112 emissive triangles of four sizes. Above 16 lights a
+/// light subpath's selection is stratified instead of its first direction (light_path.wgsl
+/// `STRATIFY_SELECTION`), a code path no other scene here takes. The plates are roughened to
+/// 0.6: light tracing sees the small spheres in the sharp ones (roughness 0.05, 0.15) only
+/// through rare huge samples (at 24², 32 768 spp, two seeds gave that band 0.101 and 0.070 of
+/// PT's 0.089, largest samples 4·10⁵ and 2·10⁴ × the mean), too heavy-tailed for a z-test.
+#[test]
+fn many_lights_pt_lt_bdpt_agree() {
+    let mut scene = common::load("scenes/veach-mis/veach-mis.gltf");
+    scene.materials.iter_mut().filter(|m| m.name.starts_with("plate")).for_each(|m| m.roughness = m.roughness.max(0.6));
+    assert!(scene.emissive_triangle_count() > duality::render::STRATIFY_SELECTION_LIGHTS);
+    check(scene, "veach-mis", [512, 512, 256]);
+}
+
 /// Shading normals: a smooth-shaded sphere (interpolated NORMALs far from the facets' normals at
 /// this coarse tessellation). Importance transport needs Veach's adjoint correction to agree.
 #[test]

@@ -7,7 +7,7 @@ pub mod trace;
 mod wavefront;
 
 pub use profiler::StageTimes;
-pub use scene_gpu::{DataLayout, SceneGpu, DATA_ROW};
+pub use scene_gpu::{DataLayout, SceneGpu, DATA_ROW, STRATIFY_SELECTION_LIGHTS};
 pub use scene_gpu::gpu_material as scene_gpu_material;
 pub use wavefront::{aov_modules, stage_modules, Renderer, CACHE_GROUP};
 

@@ -103,6 +103,12 @@ impl DataLayout {
     }
 }
 
+/// Above this many lights a light subpath's light selection is stratified, not its first
+/// direction (shaders/light_path.wgsl start_light_path): neighbouring lanes then start on
+/// neighbouring lights; with one or two lights the direction's strata save more (glass-sphere-area
+/// LT: 19 % fewer instructions; docs/performance.md, session 32).
+pub const STRATIFY_SELECTION_LIGHTS: usize = 16;
+
 /// A read-only table of the scene (BVH nodes, triangles, materials, lights, alias tables,
 /// normals, uvs, texels, ...) as a read-only Rgba32Uint 2D array storage texture, DATA_ROW texels
 /// a row, texel i at row r = i / DATA_ROW of layer r >> layer_shift. On lavapipe an image load is
@@ -549,6 +555,7 @@ impl SceneGpu {
             ("HAS_TRIANGLES", b(self.tri_count > 0)),
             ("HAS_LIGHTS", b(!self.lights.is_empty())),
             ("HAS_ENV_LIGHT", b(self.env_light != crate::gpu::layout::NO_LIGHT)),
+            ("STRATIFY_SELECTION", b(self.lights.len() > STRATIFY_SELECTION_LIGHTS)),
             ("DATA_LAYER_SHIFT", self.data_layout.layer_shift as f64),
             ("STACK_SPILL", b(self.wide_stack > crate::bvh::wide::STACK_REGS)),
             ("WHILE_WHILE", b(crate::bvh::wide::while_while(self.wide_depth))),
