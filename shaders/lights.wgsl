@@ -184,7 +184,8 @@ struct EmissionSample {
 }
 
 // u_lead is the pair that decides where a light subpath's first ray goes, stratified across
-// neighbouring subpaths by the caller (start_light_path): the direction of point, spot and area
+// neighbouring subpaths by the caller (start_light_path; with many lights it stratifies u_sel
+// instead and u_lead is independent): the direction of point, spot and area
 // lights, the point on the disk of directional lights and the environment (whose direction,
 // through its alias table, takes u.xyz); an area light's point takes u.xy.
 fn sample_le(u_sel: f32, u_lead: vec2f, u: vec4f) -> EmissionSample {
