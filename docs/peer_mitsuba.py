@@ -195,6 +195,20 @@ def mitsuba_for(mi, scene, seconds, seed, chunk=32, integrator=None):
     return acc / n, n * chunk, time.perf_counter() - t0
 
 
+
+def host_cpu():
+    """The CPU as `duality bench` names it: lavapipe compiles for the host's vector extensions,
+    so an AVX-512 host and an AVX2 one are different machines for these figures."""
+    try:
+        text = open("/proc/cpuinfo").read()
+    except OSError:
+        return "unknown CPU"
+    info = dict(l.split(":", 1) for l in text.splitlines() if ":" in l)
+    info = {k.strip(): v.strip() for k, v in info.items()}
+    flags = info.get("flags", "").split()
+    vector = "AVX-512" if "avx512f" in flags else ("AVX2, no AVX-512" if "avx2" in flags else "no AVX2")
+    return f"{info.get('model name', 'unknown CPU')} (family {info.get('cpu family', '?')}, model {info.get('model', '?')}), {vector}"
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("scene")
@@ -214,8 +228,7 @@ def main():
     mi.set_variant("llvm_ad_rgb")
     scene = mitsuba_scene(mi, a.scene, a.width, a.height, a.max_depth)
     px = a.width * a.height
-    cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
-    print(f"machine     {cpu}, {os.cpu_count()} cores")
+    print(f"machine     {host_cpu()}, {os.cpu_count()} cores")
     print(f"scene       {a.scene}, {a.width}×{a.height}, max depth {a.max_depth}, {a.seconds:g} s each")
     mitsuba_integrators = a.mitsuba_integrators.split(",")
     if mitsuba_integrators[0] != "path":

@@ -29,6 +29,9 @@ parse() {
     awk '/^integrator/ {i = $2} /^paths\/s/ {v = $2; u = $3; if (u == "M") v *= 1e6; else if (u == "k") v *= 1e3; print i "\t" v}'
 }
 echo -e "round\tsize\tscene\tbinary\tintegrator\tpaths_per_s" > "$OUT"
+# The host beside the table (OUT.host): lavapipe compiles for the host's vector extensions, and
+# the code before the issue ran 1.6x slower on an AVX2-only EPYC than on an AVX-512 one (session 33).
+"$AFTER" bench scenes/cornell-box/cornell-box.gltf --width 8 --height 8 --spp 1 --integrators pt 2>&1 | grep -E '^(adapter|host) ' > "$OUT.host" || true
 for r in $(seq 1 "$ROUNDS"); do
     for s in "${SIZES[@]}"; do
         w=${s%%:*}; spp=${s##*:}

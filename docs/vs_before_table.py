@@ -4,6 +4,10 @@
 import collections, math, sys
 
 rows = [l.rstrip('\n').split('\t') for l in open(sys.argv[1])][1:]
+try:  # the host and adapter vs_before.sh recorded beside the table (since session 33)
+    print(open(sys.argv[1] + '.host').read().rstrip())
+except OSError:
+    pass
 vals = collections.defaultdict(list)  # (size, scene, integrator, binary) -> paths/s
 for r, size, scene, binary, integ, v in rows:
     vals[(int(size), scene, integ, binary)].append(float(v))

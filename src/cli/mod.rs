@@ -1,6 +1,7 @@
 //! The `duality` command line: render, info, bench, reference, converge.
 
 mod accuracy;
+mod host;
 pub mod shares;
 
 use crate::film::exr_io::rgb_channels;
@@ -531,6 +532,7 @@ fn bench(a: BenchArgs, integrator_given: bool) -> Result<()> {
     let scene = load_scene(&a.scene)?;
     let gpu = Gpu::new()?;
     println!("adapter        {}", gpu.describe());
+    println!("host           {}", host::describe());
     println!("scene          {} ({} triangles)", a.scene.display(), scene.triangles.len());
     for integrator in integrator_list(a.integrators, base.integrator, integrator_given) {
         let settings = RenderSettings { integrator, ..base.clone() };
