@@ -61,9 +61,12 @@ fn ray_pre(o: vec3f, d_in: vec3f) -> RayPre {
     return RayPre(o, d_in, s, kz);
 }
 
-// Returns (t, b1, b2) with t > 0, or t < 0 for a miss.
+// Returns (t, b1, b2) with t > 0, or t < 0 for a miss. pbrt-v4's early returns become one
+// mask and one select at the end: a CPU adapter runs every branch of an invocation's code under
+// a mask anyway (gallivm has no branch around an `if`), and each return's mask bookkeeping cost
+// more than the arithmetic it would skip. The values computed for a miss (det = 0 included: an
+// infinite inv_det) are discarded by the select, so the hits are pbrt's, bit for bit.
 fn intersect_triangle(r: RayPre, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) -> vec3f {
-    let miss = vec3f(-1.0, 0.0, 0.0);
     var p0t = permute3(p0 - r.o, r.kz);
     var p1t = permute3(p1 - r.o, r.kz);
     var p2t = permute3(p2 - r.o, r.kz);
@@ -80,23 +83,15 @@ fn intersect_triangle(r: RayPre, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) ->
     let e1 = difference_of_products(p2t.x, p0t.y, p2t.y, p0t.x);
     let e2 = difference_of_products(p0t.x, p1t.y, p0t.y, p1t.x);
     // Edge functions of exactly 0 count as inside on both triangles of an edge: watertight.
-    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
-        return miss;
-    }
+    let outside = (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0);
     let det = e0 + e1 + e2;
-    if det == 0.0 {
-        return miss;
-    }
     p0t.z *= sz;
     p1t.z *= sz;
     p2t.z *= sz;
     let t_scaled = e0 * p0t.z + e1 * p1t.z + e2 * p2t.z;
-    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
-        return miss;
-    }
-    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
-        return miss;
-    }
+    // t_scaled / det in (0, t_max]; det = 0 fails both.
+    let in_range = (det < 0.0 && t_scaled < 0.0 && t_scaled >= t_max * det)
+        || (det > 0.0 && t_scaled > 0.0 && t_scaled <= t_max * det);
     let inv_det = 1.0 / det;
     let t = t_scaled * inv_det;
     // t must exceed its own rounding error bound: never a hit behind the origin. (A finite t
@@ -110,10 +105,8 @@ fn intersect_triangle(r: RayPre, t_max: f32, p0: vec3f, p1: vec3f, p2: vec3f) ->
     let delta_e = 2.0 * (gamma(2.0) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
     let max_e = max3_sel(abs(vec3f(e0, e1, e2)));
     let delta_t = 3.0 * (gamma(3.0) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * abs(inv_det);
-    if t <= delta_t {
-        return miss;
-    }
-    return vec3f(t, e1 * inv_det, e2 * inv_det);
+    let hit = !outside && in_range && t > delta_t;
+    return select(vec3f(-1.0, 0.0, 0.0), vec3f(t, e1 * inv_det, e2 * inv_det), hit);
 }
 
 // 1/d with ±F32_MAX for zero components: 0·∞ would give NaN in the slab test (a ray in a slab's
