@@ -195,7 +195,6 @@ def mitsuba_for(mi, scene, seconds, seed, chunk=32, integrator=None):
     return acc / n, n * chunk, time.perf_counter() - t0
 
 
-
 def host_cpu():
     """The CPU as `duality bench` names it: lavapipe compiles for the host's vector extensions,
     so an AVX-512 host and an AVX2 one are different machines for these figures."""
@@ -208,6 +207,7 @@ def host_cpu():
     flags = info.get("flags", "").split()
     vector = "AVX-512" if "avx512f" in flags else ("AVX2, no AVX-512" if "avx2" in flags else "no AVX2")
     return f"{info.get('model name', 'unknown CPU')} (family {info.get('cpu family', '?')}, model {info.get('model', '?')}), {vector}"
+
 
 def main():
     ap = argparse.ArgumentParser()
