@@ -23,7 +23,11 @@ fn env_uv_to_dir(uv: vec2f) -> vec3f {
 fn env_texel(x: i32, y: i32) -> vec3f {
     let w = i32(globals.env_width);
     let h = i32(globals.env_height);
-    let xi = ((x % w) + w) % w; // u wraps
+    // u wraps: env_le's texel pair has x in [−1, w] (clamped, should a NaN direction give any
+    // other), where one step either way is the modulo; `%` would divide lane by lane on a CPU
+    // adapter (math.wgsl div_mod).
+    let xc = clamp(x, -1, w);
+    let xi = select(select(xc, xc + w, xc < 0), xc - w, xc >= w);
     let yi = clamp(y, 0, h - 1); // v clamps at the poles
     return bitcast<vec4f>(data_texel(env_texels, u32(yi * w + xi))).xyz;
 }
@@ -61,8 +65,9 @@ fn env_sample(u: vec3f) -> vec4f {
     let i0 = min(u32(xa), n - 1u);
     let e = alias_entry(env_alias, i0);
     let i = select(e.alias_index, i0, min(xa - f32(i0), 0.99999994) < e.q);
-    let tx = i % globals.env_width;
-    let ty = i / globals.env_width;
+    let t = div_mod(i, globals.env_width);
+    let tx = t.y;
+    let ty = t.x;
     let uv = vec2f((f32(tx) + u.y) / f32(globals.env_width), (f32(ty) + u.z) / f32(globals.env_height));
     let w = env_uv_to_dir(uv);
     return vec4f(w, env_pdf(w));

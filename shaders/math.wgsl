@@ -24,6 +24,26 @@ fn max3_sel(v: vec3f) -> f32 {
     return select(v.z, m, m > v.z);
 }
 
+// (a / b, a % b) for any a and 1 ≤ b < 2³⁰, the same integers as `/` and `%`: a CPU adapter has
+// no vector integer division, and LLVM divides a u32 vector lane by lane (about ten cycles a
+// lane on x86). The f32 quotient q0 is within a·2⁻²¹/b + 1 of a/b (Vulkan lets 1/b be off by
+// 2.5 ulp), so the remainder r0 stays within a·2⁻²¹ + 2b of the range; one more step by r0/b
+// brings q within 1 of ⌊a/b⌋ (wrapping u32 products are exact modulo 2³², so as i32 the
+// remainders are too), and one correction either way makes it exact.
+fn div_mod(a: u32, b: u32) -> vec2u {
+    let inv = 1.0 / f32(b);
+    let bi = bitcast<i32>(b);
+    var q = u32(min(f32(a) * inv, 4294967040.0));
+    let r0 = bitcast<i32>(a - q * b);
+    q = bitcast<u32>(bitcast<i32>(q) + i32(f32(r0) * inv));
+    var r = bitcast<i32>(a - q * b);
+    let over = r >= bi;
+    let under = r < 0;
+    q = select(select(q, q - 1u, under), q + 1u, over);
+    r = select(select(r, r + bi, under), r - bi, over);
+    return vec2u(q, bitcast<u32>(r));
+}
+
 fn average(v: vec3f) -> f32 {
     return (v.x + v.y + v.z) / 3.0;
 }

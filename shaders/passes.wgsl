@@ -5,12 +5,14 @@ fn pixel_count() -> u32 {
     return globals.width * globals.height;
 }
 
+// The divisions by the pixel count and the width are math.wgsl's div_mod (a batch holds at
+// most 2²¹ slots, an image at most 2²⁰ rows: src/render/wavefront.rs).
 fn linear_pixel(l: u32) -> u32 {
-    return l % pixel_count();
+    return div_mod(l, pixel_count()).y;
 }
 
 fn linear_sample(l: u32) -> u32 {
-    return batch.sample_index + l / pixel_count();
+    return batch.sample_index + div_mod(l, pixel_count()).x;
 }
 
 // The camera ray of slot l's pixel sample (box filter: uniform in the pixel), and its random
@@ -18,7 +20,8 @@ fn linear_sample(l: u32) -> u32 {
 fn camera_sample(l: u32, rng: ptr<function, u32>) -> CameraRay {
     let pixel = linear_pixel(l);
     *rng = rng_init(pixel, linear_sample(l), globals.seed);
-    let px = vec2f(f32(pixel % globals.width), f32(pixel / globals.width));
+    let xy = div_mod(pixel, globals.width);
+    let px = vec2f(f32(xy.y), f32(xy.x));
     let raster = px + rng_next2(rng);
     let lens = rng_next2(rng);
     return camera_ray(raster, lens);
@@ -26,5 +29,5 @@ fn camera_sample(l: u32, rng: ptr<function, u32>) -> CameraRay {
 
 // The splat slot of pixel `pixel` in the layer of linear index l.
 fn splat_slot(l: u32, pixel: u32) -> u32 {
-    return (l / pixel_count()) * pixel_count() + pixel;
+    return div_mod(l, pixel_count()).x * pixel_count() + pixel;
 }

@@ -67,7 +67,7 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
         // The dither hashes the value, pixel and channel, never the pass layer (slot / W·H) the
         // batch size decides: the same contribution rounds alike in any batch. One integer
         // division per splat, not per channel (a CPU adapter divides lane by lane).
-        let key = (slot % (globals.width * globals.height)) * 6u + acc * 0x9e3779b9u;
+        let key = div_mod(slot, globals.width * globals.height).y * 6u + acc * 0x9e3779b9u;
         let base = 6u * slot;
         let wx = fixed_words(key, c.x);
         let wy = fixed_words(key + 2u, c.y);
@@ -123,7 +123,8 @@ fn strategy_index(s: u32, t: u32) -> u32 {
 // Strategy image k's counter for splat slot `slot` (layer · W·H + pixel).
 fn strategy_slot(k: u32, slot: u32) -> u32 {
     let n = globals.width * globals.height;
-    return (k * globals.max_passes + slot / n) * n + slot % n;
+    let layer = div_mod(slot, n);
+    return (k * globals.max_passes + layer.x) * n + layer.y;
 }
 
 // Merge strategy (s, t), s ≥ 1, t ≥ 2 → image index, after all connection images: depth

@@ -77,6 +77,7 @@ pub const MODULES: &[(&str, &str)] = modules![
     "tests/bsdf_probe",
     "tests/light_probe",
     "tests/sampling_probe",
+    "tests/div_mod_probe",
     "tests/splat_probe",
 ];
 

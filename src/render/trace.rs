@@ -120,6 +120,21 @@ pub fn stratified_queries(gpu: &Gpu, queries: &[StratifiedQuery]) -> Result<Vec<
     readback::read(device, &gpu.queue, &r, queries.len())
 }
 
+/// Runs math.wgsl `div_mod` at many (a, b), in one dispatch: (a / b, a % b) each.
+pub fn div_mod_queries(gpu: &Gpu, queries: &[[u32; 2]]) -> Result<Vec<[u32; 2]>> {
+    let device = &gpu.device;
+    let src = shader::compose(&["types", "math", "tests/div_mod_probe"]);
+    let layout = probe_layout(device, "div_mod probe", &[true, false]);
+    let pipeline = probe_pipeline(gpu, "div_mod_probe", &src, &[Some(&layout)], &[])?;
+    let groups = (queries.len() as u32).div_ceil(WORKGROUP);
+    anyhow::ensure!(groups <= gpu.limits.max_compute_workgroups_per_dimension, "{} queries exceed one dispatch", queries.len());
+    let q = storage_buffer(device, "div_mod queries", queries, wgpu::BufferUsages::empty());
+    let r = storage_buffer(device, "div_mod results", &vec![[0u32; 2]; queries.len()], wgpu::BufferUsages::empty());
+    let group = bind_all(device, "div_mod probe", &layout, &[&q, &r]);
+    dispatch_probe(gpu, &pipeline, &[&group], queries.len() as u32);
+    readback::read(device, &gpu.queue, &r, queries.len())
+}
+
 /// Runs light-sampling queries against a GPU scene (its lights, alias table and environment),
 /// through the renderer's own sample_li / env_pdf (shaders/tests/light_probe.wgsl).
 pub fn light_queries(gpu: &Gpu, scene: &SceneGpu, queries: &[LightQuery]) -> Result<Vec<LightResult>> {

@@ -227,7 +227,8 @@ impl Renderer {
         let pixels = w as u64 * h as u64;
         let max_binding = gpu.limits.max_storage_buffer_binding_size as u64;
         let film_bytes = pixels * std::mem::size_of::<FilmPixel>() as u64;
-        if film_bytes > max_binding || pixels > u32::MAX as u64 / 2 {
+        // 2³⁰ pixels at most: the shaders divide by the pixel count with math.wgsl `div_mod`.
+        if film_bytes > max_binding || pixels > 1 << 30 {
             bail!(
                 "image {w}×{h} needs a {} MiB film, over this device's storage binding limit of {} MiB",
                 film_bytes >> 20,
