@@ -1,17 +1,15 @@
-// The largest pixel sample of a workgroup into stats[S_MAX_SAMPLE] (the firefly statistic): one global atomic per
-// workgroup (a per-sample one cost accumulate 2 ms per spp at 256² on lavapipe). For floats
-// ≥ 0 the u32 order of the bits is the float order. Called in uniform control flow.
-var<workgroup> wg_largest: atomic<u32>;
-
-fn record_largest_sample(v: f32, li: u32) {
-    if li == 0u {
-        atomicStore(&wg_largest, 0u);
-    }
-    workgroupBarrier();
-    atomicMax(&wg_largest, bitcast<u32>(max(v, 0.0)));
-    workgroupBarrier();
-    if li == 0u {
-        atomicMax(&stats[S_MAX_SAMPLE], atomicLoad(&wg_largest));
+// The largest pixel sample into stats[S_MAX_SAMPLE] (the firefly statistic). Only a lane whose
+// sample is above the maximum recorded so far raises it, and after a render's first workgroups
+// almost none is: a CPU adapter's atomic site, a loop over the lanes, then skips nearly all of
+// them (an atomic for every sample cost accumulate 2 ms per spp at 256² on lavapipe). This
+// replaced a workgroup reduction whose two barriers (on lavapipe a coroutine switch per SIMD
+// group) were about a third of `accumulate` (docs/performance.md, session 36); a GPU's warp does
+// one broadcast load here and, past the first wave, no atomic. For floats ≥ 0 the u32 order of
+// the bits is the float order, and a maximum does not depend on the order the lanes raise it in.
+fn record_largest_sample(v: f32) {
+    let bits = bitcast<u32>(max(v, 0.0));
+    if bits > atomicLoad(&stats[S_MAX_SAMPLE]) {
+        atomicMax(&stats[S_MAX_SAMPLE], bits);
     }
 }
 

@@ -2,14 +2,12 @@
 // pixel of the batch adds that pixel's samples in pass order: no two invocations share a pixel
 // and the sum order is fixed, so plain adds suffice and the result is deterministic.
 @compute @workgroup_size(WORKGROUP)
-fn accumulate(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) li: u32) {
+fn accumulate(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
     let per_pass = min(batch.batch_size, pixel_count());
-    var largest = 0.0;
     if i < per_pass {
-        largest = accumulate_pixel(i, per_pass);
+        record_largest_sample(accumulate_pixel(i, per_pass));
     }
-    record_largest_sample(largest, li);
 }
 
 // Adds pixel i's samples of every pass layer (i < per_pass: one at least); returns the largest

@@ -12,14 +12,12 @@
 @group(1) @binding(11) var<storage, read_write> strategy_sums: array<u32>;
 
 @compute @workgroup_size(WORKGROUP)
-fn splat(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) li: u32) {
+fn splat(@builtin(global_invocation_id) gid: vec3u) {
     let i = gid.x;
     let n = pixel_count();
-    var largest = 0.0;
     if i < n {
-        largest = splat_pixel(i, n);
+        record_largest_sample(splat_pixel(i, n));
     }
-    record_largest_sample(largest, li);
 }
 
 // One pixel's fixed-point sum of one pass: the pass's value. A high word of 2³¹ or more is beyond
