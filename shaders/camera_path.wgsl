@@ -211,8 +211,9 @@ fn connect_vertices(path: SubpathState, si: Interaction, m: Material, wo: vec3f,
 // cuts batches at group boundaries, so every group lies in one batch.
 fn cache_group(l: u32) -> vec2u {
     let n = pixel_count();
-    let pass_start = div_mod(l, n).x * n;
-    let lo = pass_start + (linear_pixel(l) / CACHE_GROUP) * CACHE_GROUP;
+    let layer = div_mod(l, n); // (pass layer, pixel): passes.wgsl linear_pixel's division
+    let pass_start = layer.x * n;
+    let lo = pass_start + (layer.y / CACHE_GROUP) * CACHE_GROUP;
     let hi = min(lo + CACHE_GROUP, pass_start + n);
     return vec2u(lo, hi) - batch.batch_start;
 }

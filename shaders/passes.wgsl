@@ -5,8 +5,8 @@ fn pixel_count() -> u32 {
     return globals.width * globals.height;
 }
 
-// The divisions by the pixel count and the width are math.wgsl's div_mod (a batch holds at
-// most 2²¹ slots, an image at most 2²⁰ rows: src/render/wavefront.rs).
+// The divisions by the pixel count and the width are math.wgsl's div_mod, exact for divisors
+// below 2³⁰: src/render/wavefront.rs refuses images of more pixels.
 fn linear_pixel(l: u32) -> u32 {
     return div_mod(l, pixel_count()).y;
 }

@@ -65,8 +65,8 @@ fn splat_rgb(acc: u32, slot: u32, c: vec3f) {
     var n = 1u;
     if is_finite3(c) {
         // The dither hashes the value, pixel and channel, never the pass layer (slot / W·H) the
-        // batch size decides: the same contribution rounds alike in any batch. One integer
-        // division per splat, not per channel (a CPU adapter divides lane by lane).
+        // batch size decides: the same contribution rounds alike in any batch. One division
+        // per splat, not per channel (math.wgsl div_mod: a CPU adapter has no vector division).
         let key = div_mod(slot, globals.width * globals.height).y * 6u + acc * 0x9e3779b9u;
         let base = 6u * slot;
         let wx = fixed_words(key, c.x);

@@ -1,4 +1,4 @@
-// Test kernel: math.wgsl `div_mod` at many (a, b) (tests/integer_division.rs).
+// Test kernel: math.wgsl `div_mod` at many (a, b) (tests/shader_checks.rs).
 @group(0) @binding(0) var<storage, read> div_queries: array<vec2u>;
 @group(0) @binding(1) var<storage, read_write> div_results: array<vec2u>;
 
